@@ -1,0 +1,407 @@
+"""The one implementation of the autogyro-mode equations, as a compiled scalar kernel.
+
+:func:`evaluate` computes the 13 state derivatives (and diagnostics) of one aircraft;
+everything else (the batched :func:`alsr_gym.dynamics.derivatives`, RK4, trim,
+linearisation, the envs) calls it, through the batch loops at the end of this file.
+
+Frames and signs
+----------------
+Body axes x forward, y right, z down, origin at the c.g.; NED Earth axes (flat Earth);
+Euler angles 3-2-1 (psi, theta, phi). Inertia in Etkin's convention (off-diagonal
+-I_xz). Forces in N, moments in N m about the c.g., positive by the right-hand rule
+about body axes. Each component's force acts at its own point r (body axes, m) and its
+moment is r x F. Wind is a NED vector (m/s, the velocity of the air); every
+aerodynamic surface sees the air-relative velocity (u, v, w) - C_bn w_ned + omega x r.
+
+Components (MODEL.md section 3)
+-------------------------------
+- rotor: Prouty closed form with Glauert inflow (:mod:`.rotor`), forces by Eq. (1) with
+  H's z part and the cos b1s factors kept, moment r_hub x F, dOmega/dt = -Q_M / J;
+- fuselage: drag -1/2 rho |V| f (u_a, v_a, w_a) at the c.g.;
+- horizontal stabiliser: two halves with the left and right elevon, lift
+  q_t S/2 a sin(alpha_e) cos(alpha_e) (a alpha_e to first order, bounded past stall),
+  alpha_e = alpha_t + i_HS - tau_e delta_e, drag c_d0 + C_flat sin^2(alpha_e);
+- fins: side force q_v S a sin(alpha_f) cos(alpha_f), alpha_f = -beta_v - tau_r delta_r;
+- propeller: T_prop along +x body at (x_p, 0, z_p);
+- gravity; optional rigid-rotor gyroscopic moment -omega x (J Omega n_shaft).
+
+A rotor turning slower than ``min_speed`` is stalled: it produces no force or torque
+and its speed stays put, with ``diag[D.STALLED] = 1``, so a stopped rotor never divides
+by zero.
+"""
+
+from __future__ import annotations
+
+import math
+from enum import IntEnum
+
+import numba as nb
+import numpy as np
+
+from ..params.layout import P
+from .atmosphere import isa_scalar
+from .rotor import rotor_closed_form
+
+# Normal-force coefficient of a flat plate broadside on, for tail drag past stall.
+_FLAT_PLATE_CD = 1.2
+_EULER_COS_MIN = 1e-6
+
+
+class D(IntEnum):
+    """Index of each diagnostic that :func:`evaluate` writes."""
+
+    RHO = 0
+    AIRSPEED = 1
+    ALPHA = 2
+    BETA = 3
+    MU = 4
+    LAMBDA_S = 5
+    CT_SIGMA = 6
+    CH_SIGMA = 7
+    CQ_SIGMA = 8
+    A1S = 9
+    B1S = 10
+    NU = 11
+    LAMBDA_TPP = 12
+    THRUST = 13
+    H_FORCE = 14
+    TORQUE = 15
+    STALLED = 16
+    CONVERGED = 17
+    ITERATIONS = 18
+    MU_CLIPPED = 19
+    FX = 20
+    FY = 21
+    FZ = 22
+    MX = 23
+    MY = 24
+    MZ = 25
+
+
+N_DIAG = len(D)
+
+
+@nb.njit(cache=True)
+def _cross(ax: float, ay: float, az: float, bx: float, by: float, bz: float
+           ) -> tuple[float, float, float]:
+    return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+
+
+@nb.njit(cache=True)
+def _surface_xz(rho: float, ut: float, wt: float, area: float, slope: float, alpha_add: float,
+                cd0: float) -> tuple[float, float]:
+    """Force (x, z body) of a lifting surface in the body x-z plane."""
+    v2 = ut * ut + wt * wt
+    if v2 < 1e-12:
+        return 0.0, 0.0
+    vv = math.sqrt(v2)
+    ae = math.atan2(wt, ut) + alpha_add
+    sa = math.sin(ae)
+    cl = slope * sa * math.cos(ae)
+    cd = cd0 + _FLAT_PLATE_CD * sa * sa
+    qs = 0.5 * rho * v2 * area
+    # lift normal to the local velocity, drag along the air's motion
+    return qs * (cl * wt - cd * ut) / vv, qs * (-cl * ut - cd * wt) / vv
+
+
+@nb.njit(cache=True)
+def evaluate(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
+             xdot: np.ndarray, diag: np.ndarray) -> None:
+    """State derivatives of one aircraft.
+
+    Parameters
+    ----------
+    x : ndarray, shape (13,)
+        State, SI (see :mod:`.spec`).
+    u : ndarray, shape (7,)
+        Controls, rad and N.
+    wind : ndarray, shape (3,)
+        Wind velocity in NED, m/s.
+    pv : ndarray, shape (N_PARAMS,)
+        Packed parameters (:func:`alsr_gym.params.pack`).
+    xdot : ndarray, shape (13,)
+        Output: dx/dt.
+    diag : ndarray, shape (N_DIAG,)
+        Output: diagnostics indexed by :class:`D`.
+    """
+    ub, vb, wb = x[0], x[1], x[2]
+    p, q, r = x[3], x[4], x[5]
+    ze = x[8]
+    phi, th, psi = x[9], x[10], x[11]
+    om = x[12]
+    d_rud, d_el, d_er, t_prop, th0, a1c, b1c = u[0], u[1], u[2], u[3], u[4], u[5], u[6]
+
+    sph, cph = math.sin(phi), math.cos(phi)
+    sth, cth = math.sin(th), math.cos(th)
+    sps, cps = math.sin(psi), math.cos(psi)
+    # direction cosine matrix body <- NED
+    c11, c12, c13 = cth * cps, cth * sps, -sth
+    c21 = sph * sth * cps - cph * sps
+    c22 = sph * sth * sps + cph * cps
+    c23 = sph * cth
+    c31 = cph * sth * cps + sph * sps
+    c32 = cph * sth * sps - sph * cps
+    c33 = cph * cth
+
+    wn, we, wd = wind[0], wind[1], wind[2]
+    ua = ub - (c11 * wn + c12 * we + c13 * wd)
+    va = vb - (c21 * wn + c22 * we + c23 * wd)
+    wa = wb - (c31 * wn + c32 * we + c33 * wd)
+
+    alt = pv[P.FIELD_ELEVATION] - ze if pv[P.ISA_VARYING] > 0.5 else pv[P.FIELD_ELEVATION]
+    rho = isa_scalar(alt)[2]
+
+    vair2 = ua * ua + va * va + wa * wa
+    vair = math.sqrt(vair2)
+
+    # fuselage drag at the c.g.
+    kf = -0.5 * rho * vair * pv[P.DRAG_AREA]
+    fx, fy, fz = kf * ua, kf * va, kf * wa
+    mx, my, mz = 0.0, 0.0, 0.0
+
+    # horizontal stabiliser, two halves, each with its elevon (+ TE up = nose up)
+    xh, zh = pv[P.HS_X], pv[P.HS_Z]
+    ut = ua + q * zh
+    wt = wa - q * xh
+    base = pv[P.HS_INC]
+    ye = pv[P.ELEVON_ARM]
+    for side in range(2):
+        de = d_el if side == 0 else d_er
+        yy = -ye if side == 0 else ye
+        sfx, sfz = _surface_xz(rho, ut, wt, 0.5 * pv[P.HS_AREA], pv[P.HS_SLOPE],
+                               base - pv[P.TAU_E] * de, pv[P.HS_CD0])
+        fx += sfx
+        fz += sfz
+        cx, cy, cz = _cross(xh, yy, zh, sfx, 0.0, sfz)
+        mx += cx
+        my += cy
+        mz += cz
+
+    # vertical fins with rudder (+ nose right): the x-z surface routine on (x, -y)
+    xv, zv = pv[P.VS_X], pv[P.VS_Z]
+    ut = ua + q * zv
+    vt = va + r * xv - p * zv
+    sfx, sfy_neg = _surface_xz(rho, ut, -vt, pv[P.VS_AREA], pv[P.VS_SLOPE],
+                               -pv[P.TAU_R] * d_rud, 0.0)
+    sfy = -sfy_neg
+    fx += sfx
+    fy += sfy
+    cx, cy, cz = _cross(xv, 0.0, zv, sfx, sfy, 0.0)
+    mx += cx
+    my += cy
+    mz += cz
+
+    # propeller thrust along +x body, offset thrust line
+    fx += t_prop
+    cx, cy, cz = _cross(pv[P.PROP_X], 0.0, pv[P.PROP_Z], t_prop, 0.0, 0.0)
+    mx += cx
+    my += cy
+    mz += cz
+
+    # rotor
+    rr = pv[P.R]
+    hx, hz = pv[P.HUB_X], pv[P.HUB_Z]
+    i_m = pv[P.I_M]
+    uh = ua + q * hz
+    vh = va + r * hx - p * hz
+    wh = wa - q * hx
+    ci, si = math.cos(i_m), math.sin(i_m)
+    u_s = uh * ci - wh * si
+    w_s = uh * si + wh * ci
+    v_s = vh
+    u_plane = math.sqrt(u_s * u_s + v_s * v_s)
+    beta_h = math.atan2(v_s, u_s) if u_plane > 1e-9 else 0.0
+    omdot = 0.0
+    for k in range(N_DIAG):
+        diag[k] = 0.0
+    if om >= pv[P.OMEGA_MIN]:
+        tip = om * rr
+        mu = u_plane / tip
+        lam_s = w_s / tip
+        mu_c = min(mu, pv[P.MU_MAX])
+        diag[D.MU_CLIPPED] = 1.0 if mu > pv[P.MU_MAX] else 0.0
+        a_disk = pv[P.A_DISK]
+        sigma = pv[P.SIGMA]
+        ct_fixed = np.nan
+        if pv[P.INFLOW_PAPER] > 0.5:
+            # paper: hover-value inflow from the weight, v_h^2 = W / (2 rho A)
+            ct_fixed = pv[P.MASS] * pv[P.GRAVITY] / (rho * a_disk * tip * tip)
+        ct_s, ch_s, cq_s, a1s, b1s, nu, lam, iters, conv = rotor_closed_form(
+            mu_c, lam_s, th0, a1c, b1c, p / om, q / om, ct_fixed, pv[P.LIFT_SLOPE], sigma,
+            pv[P.LOCK], pv[P.CD0], pv[P.CD2], pv[P.DIRECTION], pv[P.A1S_DERIVED] > 0.5,
+            pv[P.B1S_FACTOR], np.nan)
+        qdyn = rho * a_disk * tip * tip
+        thrust = ct_s * sigma * qdyn
+        hforce = ch_s * sigma * qdyn
+        torque = cq_s * sigma * qdyn * rr  # rho A_blades (Omega R)^2 R
+        dd = a1s + i_m
+        sd, cd = math.sin(dd), math.cos(dd)
+        sb, cb = math.sin(b1s), math.cos(b1s)
+        cbh, sbh = math.cos(beta_h), math.sin(beta_h)
+        # rotor force in body axes, paper Eq. (1) with H's z part and cos b1s kept
+        rfx = -thrust * sd * cb - hforce * cd * cbh
+        rfy = thrust * sb - hforce * sbh
+        rfz = -thrust * cd * cb + hforce * sd * cbh
+        fx += rfx
+        fy += rfy
+        fz += rfz
+        cx, cy, cz = _cross(hx, 0.0, hz, rfx, rfy, rfz)
+        mx += cx
+        my += cy
+        mz += cz
+        # frictionless shaft: the torque only decelerates the rotor
+        omdot = -torque / pv[P.J_ROTOR]
+        if pv[P.GYRO] > 0.5:
+            hmag = pv[P.DIRECTION] * pv[P.J_ROTOR] * om
+            gx, gy, gz = _cross(p, q, r, -si * hmag, 0.0, -ci * hmag)
+            mx -= gx
+            my -= gy
+            mz -= gz
+        diag[D.MU] = mu
+        diag[D.LAMBDA_S] = lam_s
+        diag[D.CT_SIGMA] = ct_s
+        diag[D.CH_SIGMA] = ch_s
+        diag[D.CQ_SIGMA] = cq_s
+        diag[D.A1S] = a1s
+        diag[D.B1S] = b1s
+        diag[D.NU] = nu
+        diag[D.LAMBDA_TPP] = lam
+        diag[D.THRUST] = thrust
+        diag[D.H_FORCE] = hforce
+        diag[D.TORQUE] = torque
+        diag[D.CONVERGED] = 1.0 if conv else 0.0
+        diag[D.ITERATIONS] = iters
+    else:
+        diag[D.STALLED] = 1.0
+        diag[D.CONVERGED] = 1.0
+
+    # gravity
+    m = pv[P.MASS]
+    g = pv[P.GRAVITY]
+    fx += -m * g * sth
+    fy += m * g * sph * cth
+    fz += m * g * cph * cth
+
+    # rigid body, Etkin & Reid, with I_xz
+    ixx, iyy, izz, ixz = pv[P.IXX], pv[P.IYY], pv[P.IZZ], pv[P.IXZ]
+    xdot[0] = r * vb - q * wb + fx / m
+    xdot[1] = p * wb - r * ub + fy / m
+    xdot[2] = q * ub - p * vb + fz / m
+    hwx = ixx * p - ixz * r
+    hwy = iyy * q
+    hwz = izz * r - ixz * p
+    gx, gy, gz = _cross(p, q, r, hwx, hwy, hwz)
+    lr, mr, nr = mx - gx, my - gy, mz - gz
+    gam = ixx * izz - ixz * ixz
+    xdot[3] = (izz * lr + ixz * nr) / gam
+    xdot[4] = mr / iyy
+    xdot[5] = (ixz * lr + ixx * nr) / gam
+    # navigation: NED velocity = C_bn^T (u, v, w)
+    xdot[6] = c11 * ub + c21 * vb + c31 * wb
+    xdot[7] = c12 * ub + c22 * vb + c32 * wb
+    xdot[8] = c13 * ub + c23 * vb + c33 * wb
+    # Euler-angle kinematics (singular at theta = +-90 deg: cos theta is floored)
+    cth_s = cth
+    if abs(cth_s) < _EULER_COS_MIN:
+        cth_s = _EULER_COS_MIN if cth_s >= 0.0 else -_EULER_COS_MIN
+    qsr = q * sph + r * cph
+    xdot[9] = p + qsr * sth / cth_s
+    xdot[10] = q * cph - r * sph
+    xdot[11] = qsr / cth_s
+    xdot[12] = omdot
+
+    diag[D.RHO] = rho
+    diag[D.AIRSPEED] = vair
+    diag[D.ALPHA] = math.atan2(wa, ua)
+    diag[D.BETA] = math.asin(min(1.0, max(-1.0, va / vair))) if vair > 1e-9 else 0.0
+    diag[D.FX] = fx
+    diag[D.FY] = fy
+    diag[D.FZ] = fz
+    diag[D.MX] = mx
+    diag[D.MY] = my
+    diag[D.MZ] = mz
+
+
+@nb.njit(cache=True)
+def outputs_one(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
+                y: np.ndarray) -> None:
+    """Output vector y (13,) of one aircraft (paper order, see :mod:`.spec`)."""
+    xd = np.empty(13)
+    dg = np.empty(N_DIAG)
+    evaluate(x, u, wind, pv, xd, dg)
+    y[0] = dg[D.AIRSPEED]
+    y[1] = dg[D.ALPHA]
+    y[2] = dg[D.BETA]
+    y[3] = x[3]
+    y[4] = x[4]
+    y[5] = x[5]
+    y[6] = x[11]
+    y[7] = x[10]
+    y[8] = x[9]
+    y[9] = x[6]
+    y[10] = x[7]
+    y[11] = -x[8]
+    y[12] = x[12]
+
+
+@nb.njit(cache=True)
+def derivatives_batch(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
+                      xdot: np.ndarray, diag: np.ndarray) -> None:
+    """Serial batch loop: x (N, 13), u (N, 7), wind (N, 3) -> xdot (N, 13), diag (N, N_DIAG)."""
+    for i in range(x.shape[0]):
+        evaluate(x[i], u[i], wind[i], pv, xdot[i], diag[i])
+
+
+@nb.njit(cache=True, parallel=True)
+def derivatives_batch_parallel(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
+                               xdot: np.ndarray, diag: np.ndarray) -> None:
+    """Threaded batch loop over the same kernel (for large N)."""
+    for i in nb.prange(x.shape[0]):
+        evaluate(x[i], u[i], wind[i], pv, xdot[i], diag[i])
+
+
+@nb.njit(cache=True)
+def rk4_one(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, dt: float,
+            substeps: int, out: np.ndarray) -> None:
+    """Advance one aircraft by ``dt`` seconds with ``substeps`` classical RK4 steps.
+
+    Controls and wind are held over the step.
+    """
+    h = dt / substeps
+    k1 = np.empty(13)
+    k2 = np.empty(13)
+    k3 = np.empty(13)
+    k4 = np.empty(13)
+    tmp = np.empty(13)
+    dg = np.empty(N_DIAG)
+    for j in range(13):
+        out[j] = x[j]
+    for _ in range(substeps):
+        evaluate(out, u, wind, pv, k1, dg)
+        for j in range(13):
+            tmp[j] = out[j] + 0.5 * h * k1[j]
+        evaluate(tmp, u, wind, pv, k2, dg)
+        for j in range(13):
+            tmp[j] = out[j] + 0.5 * h * k2[j]
+        evaluate(tmp, u, wind, pv, k3, dg)
+        for j in range(13):
+            tmp[j] = out[j] + h * k3[j]
+        evaluate(tmp, u, wind, pv, k4, dg)
+        for j in range(13):
+            out[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+
+
+@nb.njit(cache=True)
+def rk4_batch(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, dt: float,
+              substeps: int, out: np.ndarray) -> None:
+    """Serial batch of :func:`rk4_one`."""
+    for i in range(x.shape[0]):
+        rk4_one(x[i], u[i], wind[i], pv, dt, substeps, out[i])
+
+
+@nb.njit(cache=True, parallel=True)
+def rk4_batch_parallel(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
+                       dt: float, substeps: int, out: np.ndarray) -> None:
+    """Threaded batch of :func:`rk4_one`."""
+    for i in nb.prange(x.shape[0]):
+        rk4_one(x[i], u[i], wind[i], pv, dt, substeps, out[i])

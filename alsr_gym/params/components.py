@@ -1,0 +1,337 @@
+"""Frozen, validated parameter dataclasses of the ALSR AV.
+
+Every length is in metres, every angle in radians, masses in kg, inertias in kg m^2.
+Body axes: x forward, y right, z down, origin at the centre of gravity. Positions of
+components are body-axis coordinates of the point where their force acts, relative to
+the c.g. (so a hub above the c.g. has a negative z).
+
+Derived values (disc area, solidity, blade area, blade flap inertia from the Lock
+number) are properties, never stored twice. Change a value with
+``dataclasses.replace``; the new object is validated again.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field, fields
+from typing import TYPE_CHECKING, Literal
+
+if TYPE_CHECKING:
+    import numpy as np
+
+InflowModel = Literal["live", "paper"]
+A1sDenominator = Literal["printed", "derived"]
+AtmosphereModel = Literal["constant", "isa"]
+
+
+def _check_finite(obj: object) -> None:
+    for f in fields(obj):  # type: ignore[arg-type]
+        value = getattr(obj, f.name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            continue
+        if not math.isfinite(value):
+            raise ValueError(f"{type(obj).__name__}.{f.name} must be finite, got {value!r}")
+
+
+def _check_positive(obj: object, *names: str) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not value > 0:
+            raise ValueError(f"{type(obj).__name__}.{name} must be > 0, got {value!r}")
+
+
+def _check_nonnegative(obj: object, *names: str) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not value >= 0:
+            raise ValueError(f"{type(obj).__name__}.{name} must be >= 0, got {value!r}")
+
+
+def _check_range(obj: object, name: str, lo: float, hi: float) -> None:
+    value = getattr(obj, name)
+    if not lo <= value <= hi:
+        raise ValueError(f"{type(obj).__name__}.{name} must be in [{lo}, {hi}], got {value!r}")
+
+
+@dataclass(frozen=True)
+class RotorParams:
+    """Two-bladed teetering rotor/wing in autogyro mode.
+
+    Attributes
+    ----------
+    radius : float
+        Blade radius R, m.
+    n_blades : int
+        Number of blades.
+    chord : float
+        Blade chord c, m.
+    lift_slope : float
+        Blade section lift-curve slope a, 1/rad.
+    cd0, cd2 : float
+        Profile-drag polar c_d = cd0 + cd2 (6 C_T/sigma / a)^2 (6 C_T/sigma / a is
+        the mean blade angle of attack, rad).
+    lock_number : float
+        Lock number gamma_b = rho a c R^4 / I_beta at sea level.
+    polar_inertia : float
+        Rotor polar moment of inertia J about the shaft, kg m^2.
+    shaft_tilt : float
+        Shaft tilt i_M, rad, positive aft.
+    hub_x, hub_z : float
+        Hub position in body axes, m (aft of the c.g. is negative x, above is negative z).
+    nominal_speed : float
+        Nominal rotor speed Omega, rad/s.
+    direction : int
+        +1: counter-clockwise seen from above (the ALSR AV); -1: clockwise.
+    min_speed : float
+        Below this rotor speed (rad/s) the rotor is declared stalled: it produces no
+        force or torque and the closed form is not evaluated.
+    max_advance_ratio : float
+        The closed form is evaluated with mu clipped to this value (reverse flow makes
+        it meaningless beyond about 1); the diagnostics flag the clip.
+    """
+
+    radius: float
+    n_blades: int
+    chord: float
+    lift_slope: float
+    cd0: float
+    cd2: float
+    lock_number: float
+    polar_inertia: float
+    shaft_tilt: float
+    hub_x: float
+    hub_z: float
+    nominal_speed: float
+    direction: int = 1
+    min_speed: float = 5.0
+    max_advance_ratio: float = 1.0
+
+    def __post_init__(self) -> None:
+        _check_finite(self)
+        _check_positive(self, "radius", "chord", "lift_slope", "lock_number", "polar_inertia",
+                        "nominal_speed", "min_speed", "max_advance_ratio")
+        _check_nonnegative(self, "cd0", "cd2")
+        if not isinstance(self.n_blades, int) or self.n_blades < 1:
+            raise ValueError(f"RotorParams.n_blades must be a positive int, got {self.n_blades!r}")
+        if self.direction not in (1, -1):
+            raise ValueError(f"RotorParams.direction must be +1 or -1, got {self.direction!r}")
+        _check_range(self, "shaft_tilt", -0.5, 0.5)
+        _check_range(self, "max_advance_ratio", 0.05, 1.2)
+        if self.chord * self.n_blades >= math.pi * self.radius:
+            raise ValueError("RotorParams.chord: solidity must be below 1")
+
+    @property
+    def disc_area(self) -> float:
+        """A_disk = pi R^2, m^2."""
+        return math.pi * self.radius**2
+
+    @property
+    def solidity(self) -> float:
+        """sigma = N c / (pi R)."""
+        return self.n_blades * self.chord / (math.pi * self.radius)
+
+    @property
+    def blade_area(self) -> float:
+        """A_blades = N c R = sigma A_disk, m^2."""
+        return self.n_blades * self.chord * self.radius
+
+    def blade_flap_inertia(self, rho: float = 1.225) -> float:
+        """Flap inertia of one blade about the teeter hinge implied by the Lock number, kg m^2."""
+        return rho * self.lift_slope * self.chord * self.radius**4 / self.lock_number
+
+
+@dataclass(frozen=True)
+class AirframeParams:
+    """Fuselage: an equivalent flat-plate drag area acting at the c.g.
+
+    Attributes
+    ----------
+    drag_area : float
+        Fuselage + hub + tail parasite drag area f, m^2 (drag = 1/2 rho V^2 f).
+    """
+
+    drag_area: float
+
+    def __post_init__(self) -> None:
+        _check_finite(self)
+        _check_nonnegative(self, "drag_area")
+
+
+@dataclass(frozen=True)
+class TailParams:
+    """Horizontal stabiliser with elevons, and the three vertical fins with rudder.
+
+    Attributes
+    ----------
+    hs_area, hs_lift_slope : float
+        Horizontal stabiliser area (m^2) and lift slope (1/rad).
+    hs_x, hs_z : float
+        Its aerodynamic centre, m.
+    hs_incidence : float
+        Incidence i_HS, rad (negative: leading edge down).
+    hs_cd0 : float
+        Its drag coefficient.
+    elevon_effectiveness : float
+        tau_e, change of tail angle of attack per rad of symmetric elevon.
+    elevon_arm : float
+        Lateral arm y_e of the elevon lift for the roll moment, m.
+    vs_area, vs_lift_slope : float
+        Net area (m^2) and lift slope (1/rad) of the three fins.
+    vs_x, vs_z : float
+        Their aerodynamic centre, m (above the c.g. is negative z).
+    rudder_effectiveness : float
+        tau_r, change of fin angle of attack per rad of rudder.
+    """
+
+    hs_area: float
+    hs_lift_slope: float
+    hs_x: float
+    hs_z: float
+    hs_incidence: float
+    hs_cd0: float
+    elevon_effectiveness: float
+    elevon_arm: float
+    vs_area: float
+    vs_lift_slope: float
+    vs_x: float
+    vs_z: float
+    rudder_effectiveness: float
+
+    def __post_init__(self) -> None:
+        _check_finite(self)
+        _check_nonnegative(self, "hs_area", "hs_lift_slope", "hs_cd0", "vs_area",
+                           "vs_lift_slope", "elevon_effectiveness", "rudder_effectiveness",
+                           "elevon_arm")
+        _check_range(self, "hs_incidence", -0.5, 0.5)
+
+
+@dataclass(frozen=True)
+class PropulsionParams:
+    """Propeller thrust T_prop, a commanded force along +x body.
+
+    Attributes
+    ----------
+    thrust_x, thrust_z : float
+        Point on the thrust line, m (below the c.g. is positive z).
+    max_thrust : float
+        Largest thrust the envs command, N.
+    """
+
+    thrust_x: float
+    thrust_z: float
+    max_thrust: float
+
+    def __post_init__(self) -> None:
+        _check_finite(self)
+        _check_positive(self, "max_thrust")
+
+
+@dataclass(frozen=True)
+class MassParams:
+    """Mass and inertia tensor (Etkin's convention: off-diagonal -I_xz).
+
+    Attributes
+    ----------
+    mass : float
+        kg.
+    ixx, iyy, izz, ixz : float
+        kg m^2.
+    """
+
+    mass: float
+    ixx: float
+    iyy: float
+    izz: float
+    ixz: float
+
+    def __post_init__(self) -> None:
+        _check_finite(self)
+        _check_positive(self, "mass", "ixx", "iyy", "izz")
+        if self.ixx * self.izz - self.ixz**2 <= 0:
+            raise ValueError("MassParams.ixz: inertia tensor not positive definite")
+        # triangle inequalities of a physical body
+        if (self.ixx + self.iyy < self.izz or self.iyy + self.izz < self.ixx
+                or self.ixx + self.izz < self.iyy):
+            raise ValueError("MassParams.ixx/iyy/izz violate the triangle inequality")
+
+
+@dataclass(frozen=True)
+class ModelOptions:
+    """Switches between the paper's equations and their corrections (MODEL.md section 3).
+
+    Attributes
+    ----------
+    inflow : {"live", "paper"}
+        ``"live"``: Glauert momentum inflow from the live thrust (physical).
+        ``"paper"``: the same Glauert form driven by a fixed hover value
+        v_h^2 = W / (2 rho A_disk) from the weight (MODEL.md section 6: how the paper's
+        code most likely did it; it reproduces the unstable phugoid).
+    a1s_denominator : {"printed", "derived"}
+        First-term denominator of a1s: the paper's printed (1 + mu^2/2), or the
+        (1 - mu^2/2) that blade-element theory gives.
+    b1s_inflow_factor : float
+        Factor on the inflow term of b1s (1 in blade-element theory with the linear
+        inflow v_i (1 + r/R cos psi); about 2 reproduces Table 1's A1).
+    gyroscopic : bool
+        Add the rigid-rotor gyroscopic moment -omega x (J Omega n) to the body.
+    atmosphere : {"constant", "isa"}
+        ``"constant"``: density of the ISA at ``field_elevation`` everywhere (the paper);
+        ``"isa"``: ISA density at the aircraft's altitude.
+    field_elevation : float
+        Geometric altitude of z_e = 0 above mean sea level, m.
+    """
+
+    inflow: InflowModel = "live"
+    a1s_denominator: A1sDenominator = "printed"
+    b1s_inflow_factor: float = 1.0
+    gyroscopic: bool = False
+    atmosphere: AtmosphereModel = "constant"
+    field_elevation: float = 0.0
+
+    def __post_init__(self) -> None:
+        _check_finite(self)
+        if self.inflow not in ("live", "paper"):
+            raise ValueError(f"ModelOptions.inflow must be 'live' or 'paper', got {self.inflow!r}")
+        if self.a1s_denominator not in ("printed", "derived"):
+            raise ValueError("ModelOptions.a1s_denominator must be 'printed' or 'derived', "
+                             f"got {self.a1s_denominator!r}")
+        if self.atmosphere not in ("constant", "isa"):
+            raise ValueError("ModelOptions.atmosphere must be 'constant' or 'isa', "
+                             f"got {self.atmosphere!r}")
+        _check_range(self, "b1s_inflow_factor", 0.0, 5.0)
+        _check_range(self, "field_elevation", -500.0, 11000.0)
+
+
+@dataclass(frozen=True)
+class AircraftParams:
+    """Everything the dynamics need: the components, the model options and g."""
+
+    rotor: RotorParams
+    airframe: AirframeParams
+    tail: TailParams
+    propulsion: PropulsionParams
+    mass: MassParams
+    options: ModelOptions = field(default_factory=ModelOptions)
+    gravity: float = 9.80665
+
+    def __post_init__(self) -> None:
+        _check_finite(self)
+        _check_positive(self, "gravity")
+        for name, cls in (("rotor", RotorParams), ("airframe", AirframeParams),
+                          ("tail", TailParams), ("propulsion", PropulsionParams),
+                          ("mass", MassParams), ("options", ModelOptions)):
+            if not isinstance(getattr(self, name), cls):
+                raise ValueError(f"AircraftParams.{name} must be a {cls.__name__}")
+
+    @property
+    def weight(self) -> float:
+        """m g, N."""
+        return self.mass.mass * self.gravity
+
+    @functools.cached_property
+    def packed(self) -> np.ndarray:
+        """The flat vector the compiled kernel reads (see :mod:`alsr_gym.params.layout`)."""
+        from .layout import pack
+
+        return pack(self)
