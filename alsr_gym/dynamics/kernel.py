@@ -229,7 +229,8 @@ def evaluate(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
         ct_s, ch_s, cq_s, a1s, b1s, nu, lam, iters, conv = rotor_closed_form(
             mu_c, lam_s, th0, a1c, b1c, p / om, q / om, ct_fixed, pv[P.LIFT_SLOPE], sigma,
             pv[P.LOCK], pv[P.CD0], pv[P.CD2], pv[P.DIRECTION], pv[P.A1S_DERIVED] > 0.5,
-            pv[P.B1S_FACTOR], np.nan)
+            pv[P.B1S_FACTOR], np.nan, pv[P.CD_ON_COLLECTIVE] > 0.5,
+            pv[P.KAPPA_I])
         qdyn = rho * a_disk * tip * tip
         thrust = ct_s * sigma * qdyn
         hforce = ch_s * sigma * qdyn

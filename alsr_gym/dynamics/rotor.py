@@ -55,13 +55,18 @@ def rotor_closed_form(
     a1s_derived: bool,
     b1s_factor: float,
     nu0: float,
+    cd_on_collective: bool = False,
+    kappa_i: float = 1.0,
 ) -> tuple[float, float, float, float, float, float, float, int, bool]:
     """Closed-form rotor coefficients with the inflow and a1s solved together.
 
     Parameters are scalars as in the module table; ``ct_fixed`` is NaN for the live
     inflow (nu from the rotor's own C_T) or the fixed weight coefficient
     W / (rho A (Omega R)^2) for the paper's hover-value inflow. ``nu0`` warm-starts
-    the Newton iteration (NaN: cold start).
+    the Newton iteration (NaN: cold start). The profile drag is
+    c_d = cd0 + cd2 x^2 with x the mean blade angle of attack 6 C_T/sigma / a, or the
+    collective theta_0 when ``cd_on_collective``. ``kappa_i`` is the induced-power factor
+    (1: ideal uniform momentum inflow).
 
     Returns
     -------
@@ -84,12 +89,12 @@ def rotor_closed_form(
     c_la = 1.0 - 0.5 * mu2
     live = math.isnan(ct_fixed)
 
-    # Glauert momentum inflow nu = C_T / (2 sqrt(mu^2 + lambda'^2)), valid at all TPP
-    # angles; solved by a damped Newton iteration on f(nu) = 2 nu S - C_T.
+    # Glauert momentum inflow nu = kappa_i C_T / (2 sqrt(mu^2 + lambda'^2)), valid at all
+    # TPP angles, kappa_i the induced-power factor of a non-uniform wake; solved by a damped Newton iteration on f(nu) = 2 nu S - C_T.
     if math.isnan(nu0):
         lam = l0
         ct = sigma * k_t * (c_th * theta0 + c_la * lam) if live else ct_fixed
-        nu = ct / (2.0 * math.sqrt(mu2 + lam * lam + 1e-4))
+        nu = kappa_i * ct / (2.0 * math.sqrt(mu2 + lam * lam + 1e-4))
     else:
         nu = nu0
     converged = False
@@ -99,10 +104,10 @@ def rotor_closed_form(
         lam = l0 + l_nu * nu
         s = math.sqrt(mu2 + lam * lam + 1e-12)
         if live:
-            ct = sigma * k_t * (c_th * theta0 + c_la * lam)
-            dct = sigma * k_t * c_la * l_nu
+            ct = kappa_i * sigma * k_t * (c_th * theta0 + c_la * lam)
+            dct = kappa_i * sigma * k_t * c_la * l_nu
         else:
-            ct = ct_fixed
+            ct = kappa_i * ct_fixed
             dct = 0.0
         f = 2.0 * nu * s - ct
         df = 2.0 * s + 2.0 * nu * lam * l_nu / s - dct
@@ -121,8 +126,9 @@ def rotor_closed_form(
     a1s = a0 + a_nu * nu
     lam = l0 + l_nu * nu
     ct_s = k_t * (c_th * theta0 + c_la * lam)
-    # profile-drag polar on the mean blade angle of attack 6 C_T/sigma / a
-    alpha_mean = 6.0 * ct_s / a
+    # profile-drag polar on the mean blade angle of attack 6 C_T/sigma / a, or on the
+    # collective (the paper: c_d "virtually always increases with increasing collective")
+    alpha_mean = theta0 if cd_on_collective else 6.0 * ct_s / a
     cd = cd0 + cd2 * alpha_mean * alpha_mean
     # torque, + decelerating (Prouty)
     cq_s = (cd / 8.0 * (1.0 + mu2)

@@ -23,6 +23,7 @@ if TYPE_CHECKING:
 InflowModel = Literal["live", "paper"]
 A1sDenominator = Literal["printed", "derived"]
 AtmosphereModel = Literal["constant", "isa"]
+ProfileDragModel = Literal["loading", "collective"]
 
 
 def _check_finite(obj: object) -> None:
@@ -86,6 +87,9 @@ class RotorParams:
     min_speed : float
         Below this rotor speed (rad/s) the rotor is declared stalled: it produces no
         force or torque and the closed form is not evaluated.
+    induced_power_factor : float
+        kappa_i on the momentum inflow, nu = kappa_i C_T / (2 sqrt(mu^2 + lambda'^2)),
+        for a non-uniform wake (1 ideal; 1.1-1.3 typical of real rotors).
     max_advance_ratio : float
         The closed form is evaluated with mu clipped to this value (reverse flow makes
         it meaningless beyond about 1); the diagnostics flag the clip.
@@ -106,6 +110,7 @@ class RotorParams:
     direction: int = 1
     min_speed: float = 5.0
     max_advance_ratio: float = 1.0
+    induced_power_factor: float = 1.0
 
     def __post_init__(self) -> None:
         _check_finite(self)
@@ -118,6 +123,7 @@ class RotorParams:
             raise ValueError(f"RotorParams.direction must be +1 or -1, got {self.direction!r}")
         _check_range(self, "shaft_tilt", -0.5, 0.5)
         _check_range(self, "max_advance_ratio", 0.05, 1.2)
+        _check_range(self, "induced_power_factor", 0.8, 2.5)
         if self.chord * self.n_blades >= math.pi * self.radius:
             raise ValueError("RotorParams.chord: solidity must be below 1")
 
@@ -280,6 +286,9 @@ class ModelOptions:
         ``"isa"``: ISA density at the aircraft's altitude.
     field_elevation : float
         Geometric altitude of z_e = 0 above mean sea level, m.
+    profile_drag : {"loading", "collective"}
+        Variable of the blade drag polar c_d = cd0 + cd2 x^2: the mean blade angle of
+        attack 6 C_T/sigma / a (blade loading), or the collective theta_0.
     """
 
     inflow: InflowModel = "live"
@@ -288,9 +297,13 @@ class ModelOptions:
     gyroscopic: bool = False
     atmosphere: AtmosphereModel = "constant"
     field_elevation: float = 0.0
+    profile_drag: ProfileDragModel = "loading"
 
     def __post_init__(self) -> None:
         _check_finite(self)
+        if self.profile_drag not in ("loading", "collective"):
+            raise ValueError("ModelOptions.profile_drag must be 'loading' or 'collective', "
+                             f"got {self.profile_drag!r}")
         if self.inflow not in ("live", "paper"):
             raise ValueError(f"ModelOptions.inflow must be 'live' or 'paper', got {self.inflow!r}")
         if self.a1s_denominator not in ("printed", "derived"):

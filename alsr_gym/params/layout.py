@@ -60,6 +60,8 @@ class P(IntEnum):
     ISA_VARYING = 39
     FIELD_ELEVATION = 40
     GRAVITY = 41
+    CD_ON_COLLECTIVE = 42
+    KAPPA_I = 43
 
 
 N_PARAMS = len(P)
@@ -78,6 +80,7 @@ def pack(params: AircraftParams) -> np.ndarray:
     v[P.CD2] = r.cd2
     v[P.LOCK] = r.lock_number
     v[P.J_ROTOR] = r.polar_inertia
+    v[P.KAPPA_I] = r.induced_power_factor
     v[P.I_M] = r.shaft_tilt
     v[P.HUB_X] = r.hub_x
     v[P.HUB_Z] = r.hub_z
@@ -112,5 +115,6 @@ def pack(params: AircraftParams) -> np.ndarray:
     v[P.ISA_VARYING] = 1.0 if o.atmosphere == "isa" else 0.0
     v[P.FIELD_ELEVATION] = o.field_elevation
     v[P.GRAVITY] = params.gravity
+    v[P.CD_ON_COLLECTIVE] = 1.0 if o.profile_drag == "collective" else 0.0
     v.setflags(write=False)
     return v

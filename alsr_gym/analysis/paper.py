@@ -1,0 +1,63 @@
+"""The paper's published results (MODEL.md section 4), for comparisons and calibration.
+
+Table 1: level-flight trims (body u and w in m/s, angles in degrees, T_prop in N).
+Table 2: eigenvalues at 53 m/s. Table 3: period, time to half (or double), cycles.
+"""
+
+from __future__ import annotations
+
+import math
+from types import MappingProxyType
+from typing import NamedTuple
+
+
+class Table1Row(NamedTuple):
+    u: float  # m/s, body
+    w: float  # m/s, body
+    theta_deg: float
+    t_prop: float  # N
+    theta0_deg: float
+    a1_deg: float
+    b1_deg: float
+
+    @property
+    def airspeed(self) -> float:
+        return math.hypot(self.u, self.w)
+
+
+TABLE1: tuple[Table1Row, ...] = (
+    Table1Row(34.0, 2.86, 4.80, 998.25, 6.11, -3.23, -4.48),
+    Table1Row(53.0, 1.32, 1.43, 715.43, 7.28, -2.29, 2.95),
+    Table1Row(75.0, 1.68, 1.28, 793.38, 8.85, -1.78, 7.75),
+)
+
+TABLE2 = MappingProxyType({
+    "phugoid": complex(0.0180, 0.3143),
+    "short_period": complex(-1.7182, 6.8309),
+    "spiral": complex(0.0049, 0.0),
+    "roll": complex(-4.4661, 0.0),
+    "dutch_roll": complex(-0.8467, 7.5284),
+    "rotor_speed": complex(-0.5541, 0.0),
+})
+"""Eigenvalues at 53 m/s (upper half-plane member of each pair), 1/s."""
+
+TABLE2_ZETA_WN = MappingProxyType({
+    "phugoid": (-0.0573, 0.315),
+    "short_period": (0.244, 7.04),
+    "spiral": (-1.0, 0.0049),
+    "roll": (1.0, 4.4661),
+    "dutch_roll": (0.112, 7.58),
+    "rotor_speed": (1.0, 0.5541),
+})
+
+TABLE3 = MappingProxyType({
+    # period (s), t_half or t_double (s), cycles to half or double
+    "phugoid": (19.989, 38.401, 1.916),
+    "short_period": (0.920, 0.403, 0.437),
+    "spiral": (math.nan, 140.194, math.nan),
+    "roll": (math.nan, 0.155, math.nan),
+    "dutch_roll": (0.835, 0.819, 0.978),
+    "rotor_speed": (math.nan, 1.251, math.nan),
+})
+
+TABLE2_AIRSPEED = TABLE1[1].airspeed
