@@ -72,8 +72,12 @@ class LinearModel:
                           outputs=list(self.output_names), states=list(self.state_names))
 
 
-def _jacobians(f: Any, x0: np.ndarray, u0: np.ndarray, step: float, scheme: str
+def numerical_jacobians(f: Any, x0: np.ndarray, u0: np.ndarray, step: float, scheme: str
                ) -> tuple[np.ndarray, np.ndarray]:
+    """Jacobians (df/dx, df/du) of a batched ``f(xs (M, nx), us (M, nu)) -> (M, ny)``.
+
+    The same differencing that :func:`linearize` uses, for any batched function.
+    """
     nx, nu = x0.size, u0.size
     z0 = np.concatenate([x0, u0])
     h = step * np.maximum(1.0, np.abs(z0))
@@ -119,8 +123,8 @@ def linearize(x0: np.ndarray, u0: np.ndarray, params: AircraftParams, *,
         raise ValueError(f"linearize: step must be in (0, 0.1), got {step!r}")
     if scheme not in ("central", "forward"):
         raise ValueError(f"linearize: unknown scheme {scheme!r}")
-    a, b = _jacobians(lambda xs, us: derivatives(xs, us, params), x0, u0, step, scheme)
-    c, d = _jacobians(lambda xs, us: outputs(xs, us, params), x0, u0, step, scheme)
+    a, b = numerical_jacobians(lambda xs, us: derivatives(xs, us, params), x0, u0, step, scheme)
+    c, d = numerical_jacobians(lambda xs, us: outputs(xs, us, params), x0, u0, step, scheme)
     y0 = outputs(x0, u0, params)
     assert c.shape == (N_OUTPUTS, N_STATES)
     return LinearModel(A=a, B=b, C=c, D=d, x0=x0.copy(), u0=u0.copy(), y0=y0)

@@ -29,7 +29,7 @@ from scipy import optimize
 
 from ..dynamics import ControlIdx as C
 from ..dynamics import StateIdx as S
-from ..dynamics import derivatives
+from ..dynamics import derivatives, diagnostics
 from ..params import AircraftParams
 
 Formulation = Literal["paper", "autorotation"]
@@ -273,6 +273,8 @@ def _result(prob: _Problem, z: np.ndarray, tol: float) -> TrimResult:
     xd = derivatives(x, u, prob.params)
     scaled = xd[list(_EQS)] / prob.scale
     success = bool(np.max(np.abs(scaled)) < tol)
+    mu = float(diagnostics(x, u, prob.params)["mu"])
+    mu_valid = prob.params.rotor.valid_advance_ratio
     at_bound = [n for n, v, lo, hi in zip(prob.names, z, prob.lower, prob.upper, strict=True)
                 if v <= lo + 1e-9 * (hi - lo) or v >= hi - 1e-9 * (hi - lo)]
     if success:
@@ -284,6 +286,11 @@ def _result(prob: _Problem, z: np.ndarray, tol: float) -> TrimResult:
                    f"unbalanced {', '.join(bad)}")
         if at_bound:
             message += f"; unknowns at their bounds: {', '.join(at_bound)}"
+    if success and mu > mu_valid:
+        success = False
+        message = (f"trim failed at V = {prob.v:g} m/s: the balance closes but the advance ratio "
+                   f"mu = {mu:.3f} is beyond the closed form's validity ({mu_valid:g}; "
+                   "no reverse flow assumed)")
     return TrimResult(x=x, u=u, residual=xd, success=success, message=message,
                       airspeed=prob.v, flight_path_angle=prob.gamma, turn_rate=prob.turn,
                       formulation=prob.form, iterations=prob.evaluations,

@@ -87,6 +87,9 @@ class RotorParams:
     min_speed : float
         Below this rotor speed (rad/s) the rotor is declared stalled: it produces no
         force or torque and the closed form is not evaluated.
+    valid_advance_ratio : float
+        Largest mu at which a trim is accepted: the closed form assumes no reverse flow,
+        and the reverse-flow region covers r/R < mu on the retreating side.
     induced_power_factor : float
         kappa_i on the momentum inflow, nu = kappa_i C_T / (2 sqrt(mu^2 + lambda'^2)),
         for a non-uniform wake (1 ideal; 1.1-1.3 typical of real rotors).
@@ -111,6 +114,7 @@ class RotorParams:
     min_speed: float = 5.0
     max_advance_ratio: float = 1.0
     induced_power_factor: float = 1.0
+    valid_advance_ratio: float = 0.55
 
     def __post_init__(self) -> None:
         _check_finite(self)

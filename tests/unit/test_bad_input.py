@@ -86,4 +86,5 @@ def test_derived_rotor_values() -> None:
     r = alsr_av().rotor
     assert r.solidity == pytest.approx(2 * 0.262 / (np.pi * 1.55))
     assert r.blade_area == pytest.approx(r.solidity * r.disc_area)
-    assert r.blade_flap_inertia() == pytest.approx(1.225 * 5.73 * 0.262 * 1.55**4 / 2.75)
+    assert r.blade_flap_inertia() == pytest.approx(
+        1.225 * r.lift_slope * r.chord * r.radius**4 / r.lock_number)
