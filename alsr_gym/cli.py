@@ -1,7 +1,9 @@
-"""Command-line interface: ``alsr-gym [look|report] ...``.
+"""Command-line interface: ``alsr-gym [look|trim|report|calibrate] ...``.
 
-``alsr-gym look`` (the default) prints the model's state derivatives at the paper's
-Table 1 trim points, so a new user sees the model work.
+- ``alsr-gym look`` prints the model's state derivatives at the paper's Table 1 points;
+- ``alsr-gym trim`` trims at 34, 53 and 75 m/s and prints the modes at each;
+- ``alsr-gym report --out DIR`` writes the paper report (Markdown, JSON, PNG);
+- ``alsr-gym calibrate --variant paper`` re-fits a preset to the paper's tables.
 """
 
 from __future__ import annotations
@@ -29,8 +31,10 @@ TABLE1 = (
 def _look(args: argparse.Namespace) -> int:
     params = preset(args.preset)
     print(f"alsr-gym: state derivatives at the paper's Table 1 points, preset {args.preset!r}")
-    print(f"(inflow model {params.options.inflow!r}; a trimmed aircraft would show zeros "
-          "in the body accelerations)\n")
+    print(
+        f"(inflow model {params.options.inflow!r}; a trimmed aircraft would show zeros "
+        "in the body accelerations)\n"
+    )
     for u_b, w_b, th, tp, th0, a1, b1 in TABLE1:
         x = np.zeros(13)
         x[StateIdx.U], x[StateIdx.W], x[StateIdx.THETA] = u_b, w_b, th * _DEG
@@ -40,13 +44,80 @@ def _look(args: argparse.Namespace) -> int:
         u[ControlIdx.A1], u[ControlIdx.B1] = a1 * _DEG, b1 * _DEG
         xd = derivatives(x, u, params)
         dg = diagnostics(x, u, params)
-        print(f"u = {u_b:.0f} m/s: mu = {dg['mu']:.3f}, C_T/sigma = {dg['ct_sigma']:.4f}, "
-              f"a1s = {dg['a1s'] / _DEG:.2f} deg, b1s = {dg['b1s'] / _DEG:.2f} deg, "
-              f"T_M = {dg['thrust']:.0f} N")
+        print(
+            f"u = {u_b:.0f} m/s: mu = {dg['mu']:.3f}, C_T/sigma = {dg['ct_sigma']:.4f}, "
+            f"a1s = {dg['a1s'] / _DEG:.2f} deg, b1s = {dg['b1s'] / _DEG:.2f} deg, "
+            f"T_M = {dg['thrust']:.0f} N"
+        )
         for i in (0, 1, 2, 3, 4, 5, 12):
             s = STATE_SPEC[i]
             print(f"    d{s.name:<6s}/dt = {xd[i]:+10.4f} {s.unit}/s")
     return 0
+
+
+def _trim(args: argparse.Namespace) -> int:
+    from .analysis import linearize, modes, trim
+
+    params = preset(args.preset)
+    print(
+        f"alsr-gym: level trims and modes, preset {args.preset!r} "
+        f"(inflow {params.options.inflow!r})"
+    )
+    for v in args.speeds:
+        tr = trim(params, v)
+        if not tr.success:
+            print(f"\nV = {v:g} m/s: {tr.message}")
+            continue
+        th = tr.x[StateIdx.THETA] / _DEG
+        u = tr.u
+        print(
+            f"\nV = {v:g} m/s: theta {th:.2f} deg, T_prop {u[ControlIdx.THRUST]:.1f} N, "
+            f"theta_0 {u[ControlIdx.THETA0] / _DEG:.2f}, A1 {u[ControlIdx.A1] / _DEG:.2f}, "
+            f"B1 {u[ControlIdx.B1] / _DEG:.2f} deg"
+        )
+        ma = modes(linearize(tr.x, tr.u, params))
+        for m in ma.modes.values():
+            lam = m.eigenvalue
+            print(
+                f"    {m.title:32s} {lam.real:+9.4f} {abs(lam.imag):+8.4f}i   "
+                f"zeta {m.damping_ratio:+7.3f}  omega_n {m.natural_frequency:7.4f} rad/s"
+                f"{'' if m.stable else '   UNSTABLE'}"
+            )
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    import time
+
+    from .analysis.report import write_report
+
+    variants = ["paper", "live"] if args.variant == "both" else [args.variant]
+    for v in variants:
+        t0 = time.perf_counter()
+        out = write_report(args.out, v, figures=not args.no_figures)
+        print(f"wrote {out / 'report.md'} ({time.perf_counter() - t0:.1f} s)")
+    return 0
+
+
+def _calibrate(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
+    from .analysis.calibrate import DEFAULT_UNKNOWNS, calibrate, print_progress
+
+    base = preset("alsr_av_section5")
+    base = replace(
+        base,
+        options=replace(
+            base.options,
+            inflow="paper" if args.variant == "paper" else "live",
+            profile_drag="collective",
+        ),
+    )
+    res = calibrate(
+        base, DEFAULT_UNKNOWNS, progress=print_progress, max_evaluations=args.max_evaluations
+    )
+    print(res.report())
+    return 0 if res.success else 1
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -54,13 +125,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command")
     look = sub.add_parser("look", help="print the model's derivatives at Table 1's points")
     look.add_argument("--preset", default="alsr_av", choices=sorted(PRESETS))
+    tr = sub.add_parser("trim", help="trim at a few airspeeds and print the modes")
+    tr.add_argument("--preset", default="alsr_av_paper", choices=sorted(PRESETS))
+    tr.add_argument("--speeds", type=float, nargs="+", default=[34.12, 53.02, 75.02])
+    rep = sub.add_parser("report", help="write the paper report")
+    rep.add_argument("--out", required=True, help="output folder")
+    rep.add_argument("--variant", default="both", choices=["paper", "live", "both"])
+    rep.add_argument("--no-figures", action="store_true", help="tables and JSON only")
+    cal = sub.add_parser("calibrate", help="fit a preset to Tables 1 and 2")
+    cal.add_argument("--variant", default="paper", choices=["paper", "live"])
+    cal.add_argument("--max-evaluations", type=int, default=3000)
     args = parser.parse_args(argv)
-    if args.command in (None, "look"):
-        if args.command is None:
-            args.preset = "alsr_av"
-        return _look(args)
-    parser.error(f"unknown command {args.command!r}")
-    return 2
+    if args.command is None:
+        return _look(parser.parse_args(["look"]))
+    return {"look": _look, "trim": _trim, "report": _report, "calibrate": _calibrate}[args.command](
+        args
+    )
 
 
 if __name__ == "__main__":

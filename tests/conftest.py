@@ -34,13 +34,13 @@ def aero_off(params: AircraftParams) -> AircraftParams:
     )
 
 
-def table1_state(u_body: float = 53.0, w_body: float = 1.32, theta_deg: float = 1.43
-                 ) -> np.ndarray:
+def table1_state(u_body: float = 53.0, w_body: float = 1.32, theta_deg: float = 1.43) -> np.ndarray:
     x = np.zeros(13)
     x[S.U], x[S.W], x[S.THETA], x[S.OMEGA] = u_body, w_body, theta_deg * DEG, 100.0
     return x
 
 
-def table1_controls(t_prop: float = 715.43, th0: float = 7.28, a1: float = -2.29,
-                    b1: float = 2.95) -> np.ndarray:
+def table1_controls(
+    t_prop: float = 715.43, th0: float = 7.28, a1: float = -2.29, b1: float = 2.95
+) -> np.ndarray:
     return np.array([0.0, 0.0, 0.0, t_prop, th0 * DEG, a1 * DEG, b1 * DEG])

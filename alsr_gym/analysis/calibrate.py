@@ -53,13 +53,15 @@ def get_param(params: AircraftParams, path: str) -> float:
 def set_param(params: AircraftParams, path: str, value: float) -> AircraftParams:
     """A copy of ``params`` with the dotted ``path`` set to ``value`` (validated)."""
     parts = path.split(".")
+    changes: dict[str, Any]
     if len(parts) == 1:
-        return replace(params, **{parts[0]: value})
-    head, rest = parts[0], ".".join(parts[1:])
-    sub = getattr(params, head)
-    if len(parts) == 2:
-        return replace(params, **{head: replace(sub, **{rest: value})})
-    raise ValueError(f"parameter path {path!r} is too deep")
+        changes = {parts[0]: value}
+        return replace(params, **changes)
+    if len(parts) != 2:
+        raise ValueError(f"parameter path {path!r} is too deep")
+    head, name = parts
+    changes = {head: replace(getattr(params, head), **{name: value})}
+    return replace(params, **changes)
 
 
 def with_values(params: AircraftParams, values: Mapping[str, float]) -> AircraftParams:
@@ -111,16 +113,22 @@ class CalibrationResult:
         lines = ["fitted parameters:"]
         lines += [f"  {k:32s} = {v:.6g}" for k, v in self.values.items()]
         lines.append("residuals (tolerance units; |r| <= 1 is within the paper tolerance):")
-        lines += [f"  {k:32s} {v:+.3f}{'' if abs(v) <= 1 else '   <-- outside'}"
-                  for k, v in self.residuals.items()]
-        lines.append(f"cost {self.cost:.4g}, {self.evaluations} evaluations, "
-                     f"{self.seconds:.1f} s")
+        lines += [
+            f"  {k:32s} {v:+.3f}{'' if abs(v) <= 1 else '   <-- outside'}"
+            for k, v in self.residuals.items()
+        ]
+        lines.append(f"cost {self.cost:.4g}, {self.evaluations} evaluations, {self.seconds:.1f} s")
         return "\n".join(lines)
 
 
 class _Objective:
-    def __init__(self, base: AircraftParams, unknowns: Sequence[Unknown], weights: Weights,
-                 progress: Callable[[str], None] | None) -> None:
+    def __init__(
+        self,
+        base: AircraftParams,
+        unknowns: Sequence[Unknown],
+        weights: Weights,
+        progress: Callable[[str], None] | None,
+    ) -> None:
         self.base = base
         self.unknowns = list(unknowns)
         self.weights = weights
@@ -136,16 +144,22 @@ class _Objective:
         names = []
         for row in TABLE1:
             v = round(row.u)
-            names += [f"trim{v}.theta", f"trim{v}.T_prop", f"trim{v}.theta_0", f"trim{v}.A1",
-                      f"trim{v}.B1"]
+            names += [
+                f"trim{v}.theta",
+                f"trim{v}.T_prop",
+                f"trim{v}.theta_0",
+                f"trim{v}.A1",
+                f"trim{v}.B1",
+            ]
         for m in MODE_NAMES:
             names += [f"eig.{m}.re", f"eig.{m}.im"]
         names.append("J >= N I_beta")
         return names
 
     def params_for(self, z: np.ndarray) -> AircraftParams:
-        return with_values(self.base, {u.path: float(v) for u, v in
-                                       zip(self.unknowns, z, strict=True)})
+        return with_values(
+            self.base, {u.path: float(v) for u, v in zip(self.unknowns, z, strict=True)}
+        )
 
     def residuals(self, z: np.ndarray) -> np.ndarray:
         self.evaluations += 1
@@ -164,15 +178,20 @@ class _Objective:
                 self.warm[i] = np.array(list(tr.unknowns.values()))
             trims.append(tr)
             ang = w.trim_angles / (0.5 * _DEG)
-            res += [ang * (tr.x[10] - row.theta_deg * _DEG),
-                    w.trim_thrust * (tr.u[3] - row.t_prop) / (0.03 * row.t_prop),
-                    ang * (tr.u[4] - row.theta0_deg * _DEG),
-                    ang * (tr.u[5] - row.a1_deg * _DEG),
-                    ang * (tr.u[6] - row.b1_deg * _DEG)]
+            res += [
+                ang * (tr.x[10] - row.theta_deg * _DEG),
+                w.trim_thrust * (tr.u[3] - row.t_prop) / (0.03 * row.t_prop),
+                ang * (tr.u[4] - row.theta0_deg * _DEG),
+                ang * (tr.u[5] - row.a1_deg * _DEG),
+                ang * (tr.u[6] - row.b1_deg * _DEG),
+            ]
             if not tr.success:
                 res[-5:] = [r + 50.0 for r in res[-5:]]
-        tr53 = trims[1] if abs(TABLE1[1].airspeed - TABLE2_AIRSPEED) < 1e-9 else trim(
-            p, TABLE2_AIRSPEED)
+        tr53 = (
+            trims[1]
+            if abs(TABLE1[1].airspeed - TABLE2_AIRSPEED) < 1e-9
+            else trim(p, TABLE2_AIRSPEED)
+        )
         try:
             ma = modes(linearize(tr53.x, tr53.u, p))
             for m in MODE_NAMES:
@@ -191,8 +210,10 @@ class _Objective:
         if cost < self.best:
             self.best = cost
         if self.progress is not None and self.evaluations % 25 == 0:
-            self.progress(f"calibrate: {self.evaluations:5d} evaluations, best cost "
-                          f"{self.best:10.4f}, {time.perf_counter() - self.t0:6.1f} s")
+            self.progress(
+                f"calibrate: {self.evaluations:5d} evaluations, best cost "
+                f"{self.best:10.4f}, {time.perf_counter() - self.t0:6.1f} s"
+            )
         return out
 
     def unweighted(self, z: np.ndarray) -> dict[str, float]:
@@ -205,9 +226,14 @@ class _Objective:
         return dict(zip(self.names, (float(v) for v in r), strict=True))
 
 
-def calibrate(base: AircraftParams, unknowns: Sequence[Unknown], *,
-              weights: Weights | None = None, max_evaluations: int = 4000,
-              progress: Callable[[str], None] | None = None) -> CalibrationResult:
+def calibrate(
+    base: AircraftParams,
+    unknowns: Sequence[Unknown],
+    *,
+    weights: Weights | None = None,
+    max_evaluations: int = 4000,
+    progress: Callable[[str], None] | None = None,
+) -> CalibrationResult:
     """Fit ``unknowns`` of ``base`` to Table 1 and Table 2.
 
     Parameters
@@ -237,16 +263,30 @@ def calibrate(base: AircraftParams, unknowns: Sequence[Unknown], *,
     lo = np.array([u.lower for u in unknowns])
     hi = np.array([u.upper for u in unknowns])
     z0 = np.clip([get_param(base, u.path) for u in unknowns], lo, hi)
-    sol = optimize.least_squares(obj.residuals, z0, bounds=(lo, hi), x_scale=hi - lo,
-                                 diff_step=1e-5, max_nfev=max_evaluations, method="trf",
-                                 ftol=1e-12, xtol=1e-12, gtol=1e-12)
+    sol = optimize.least_squares(
+        obj.residuals,
+        z0,
+        bounds=(lo, hi),
+        x_scale=hi - lo,
+        diff_step=1e-5,
+        max_nfev=max_evaluations,
+        method="trf",
+        ftol=1e-12,
+        xtol=1e-12,
+        gtol=1e-12,
+    )
     z = np.asarray(sol.x)
     res = obj.unweighted(z)
     fitted = obj.params_for(z)
     return CalibrationResult(
-        params=fitted, values={u.path: float(v) for u, v in zip(unknowns, z, strict=True)},
-        residuals=res, cost=float(sol.cost), success=all(abs(v) <= 1 for v in res.values()),
-        evaluations=obj.evaluations, seconds=time.perf_counter() - obj.t0)
+        params=fitted,
+        values={u.path: float(v) for u, v in zip(unknowns, z, strict=True)},
+        residuals=res,
+        cost=float(sol.cost),
+        success=all(abs(v) <= 1 for v in res.values()),
+        evaluations=obj.evaluations,
+        seconds=time.perf_counter() - obj.t0,
+    )
 
 
 def print_progress(line: str) -> None:

@@ -66,14 +66,23 @@ class LinearModel:
         try:
             import control
         except ImportError as exc:  # pragma: no cover - depends on the environment
-            raise ImportError("to_control() needs python-control: "
-                              "pip install 'alsr-gym[control]'") from exc
-        return control.ss(self.A, self.B, self.C, self.D, inputs=list(self.input_names),
-                          outputs=list(self.output_names), states=list(self.state_names))
+            raise ImportError(
+                "to_control() needs python-control: pip install 'alsr-gym[control]'"
+            ) from exc
+        return control.ss(
+            self.A,
+            self.B,
+            self.C,
+            self.D,
+            inputs=list(self.input_names),
+            outputs=list(self.output_names),
+            states=list(self.state_names),
+        )
 
 
-def numerical_jacobians(f: Any, x0: np.ndarray, u0: np.ndarray, step: float, scheme: str
-               ) -> tuple[np.ndarray, np.ndarray]:
+def numerical_jacobians(
+    f: Any, x0: np.ndarray, u0: np.ndarray, step: float, scheme: str
+) -> tuple[np.ndarray, np.ndarray]:
     """Jacobians (df/dx, df/du) of a batched ``f(xs (M, nx), us (M, nu)) -> (M, ny)``.
 
     The same differencing that :func:`linearize` uses, for any batched function.
@@ -95,8 +104,14 @@ def numerical_jacobians(f: Any, x0: np.ndarray, u0: np.ndarray, step: float, sch
     return jac[:, :nx], jac[:, nx:]
 
 
-def linearize(x0: np.ndarray, u0: np.ndarray, params: AircraftParams, *,
-              step: float = 1e-6, scheme: str = "central") -> LinearModel:
+def linearize(
+    x0: np.ndarray,
+    u0: np.ndarray,
+    params: AircraftParams,
+    *,
+    step: float = 1e-6,
+    scheme: str = "central",
+) -> LinearModel:
     """Linearise the nonlinear model about (x0, u0).
 
     Parameters

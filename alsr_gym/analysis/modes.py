@@ -38,8 +38,14 @@ MODE_TITLES = {
     "dutch_roll": "Dutch roll",
     "rotor_speed": "Slow convergence (rotor speed)",
 }
-_OSCILLATORY = {"phugoid": True, "short_period": True, "dutch_roll": True, "spiral": False,
-                "roll": False, "rotor_speed": False}
+_OSCILLATORY = {
+    "phugoid": True,
+    "short_period": True,
+    "dutch_roll": True,
+    "spiral": False,
+    "roll": False,
+    "rotor_speed": False,
+}
 _CHARACTERISTIC = {
     "phugoid": (S.U, S.THETA),
     "short_period": (S.W, S.Q),
@@ -164,7 +170,7 @@ def modes(lin: LinearModel) -> ModalAnalysis:
 
     # the zero roots of the set-apart states (exactly zero columns when flat-Earth)
     zero_roots = np.linalg.eigvals(lin.A)
-    zero_roots = zero_roots[np.argsort(np.abs(zero_roots))][:len(ZERO_ROOT_STATES)]
+    zero_roots = zero_roots[np.argsort(np.abs(zero_roots))][: len(ZERO_ROOT_STATES)]
 
     out: dict[str, Mode] = {}
     for i, j in zip(rows_i, cols_j, strict=True):
@@ -175,10 +181,19 @@ def modes(lin: LinearModel) -> ModalAnalysis:
         zeta, wn, period, t_half, cycles = characteristics(eig)
         vec = np.zeros(13, dtype=complex)
         vec[dyn] = right[:, k] / right[np.argmax(np.abs(right[:, k])), k]
-        out[names[i]] = Mode(name=names[i], eigenvalue=eig, damping_ratio=zeta,
-                             natural_frequency=wn, period=period, time_to_half=t_half,
-                             cycles_to_half=cycles, stable=eig.real < 0, eigenvector=vec,
-                             participation=part[:, k].copy())
+        out[names[i]] = Mode(
+            name=names[i],
+            eigenvalue=eig,
+            damping_ratio=zeta,
+            natural_frequency=wn,
+            period=period,
+            time_to_half=t_half,
+            cycles_to_half=cycles,
+            stable=eig.real < 0,
+            eigenvector=vec,
+            participation=part[:, k].copy(),
+        )
     ordered = {n: out[n] for n in MODE_NAMES if n in out}
-    return ModalAnalysis(modes=ordered, zero_roots=zero_roots,
-                         all_eigenvalues=np.linalg.eigvals(lin.A))
+    return ModalAnalysis(
+        modes=ordered, zero_roots=zero_roots, all_eigenvalues=np.linalg.eigvals(lin.A)
+    )

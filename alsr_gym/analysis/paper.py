@@ -31,33 +31,39 @@ TABLE1: tuple[Table1Row, ...] = (
     Table1Row(75.0, 1.68, 1.28, 793.38, 8.85, -1.78, 7.75),
 )
 
-TABLE2 = MappingProxyType({
-    "phugoid": complex(0.0180, 0.3143),
-    "short_period": complex(-1.7182, 6.8309),
-    "spiral": complex(0.0049, 0.0),
-    "roll": complex(-4.4661, 0.0),
-    "dutch_roll": complex(-0.8467, 7.5284),
-    "rotor_speed": complex(-0.5541, 0.0),
-})
+TABLE2 = MappingProxyType(
+    {
+        "phugoid": complex(0.0180, 0.3143),
+        "short_period": complex(-1.7182, 6.8309),
+        "spiral": complex(0.0049, 0.0),
+        "roll": complex(-4.4661, 0.0),
+        "dutch_roll": complex(-0.8467, 7.5284),
+        "rotor_speed": complex(-0.5541, 0.0),
+    }
+)
 """Eigenvalues at 53 m/s (upper half-plane member of each pair), 1/s."""
 
-TABLE2_ZETA_WN = MappingProxyType({
-    "phugoid": (-0.0573, 0.315),
-    "short_period": (0.244, 7.04),
-    "spiral": (-1.0, 0.0049),
-    "roll": (1.0, 4.4661),
-    "dutch_roll": (0.112, 7.58),
-    "rotor_speed": (1.0, 0.5541),
-})
+TABLE2_ZETA_WN = MappingProxyType(
+    {
+        "phugoid": (-0.0573, 0.315),
+        "short_period": (0.244, 7.04),
+        "spiral": (-1.0, 0.0049),
+        "roll": (1.0, 4.4661),
+        "dutch_roll": (0.112, 7.58),
+        "rotor_speed": (1.0, 0.5541),
+    }
+)
 
-TABLE3 = MappingProxyType({
-    # period (s), t_half or t_double (s), cycles to half or double
-    "phugoid": (19.989, 38.401, 1.916),
-    "short_period": (0.920, 0.403, 0.437),
-    "spiral": (math.nan, 140.194, math.nan),
-    "roll": (math.nan, 0.155, math.nan),
-    "dutch_roll": (0.835, 0.819, 0.978),
-    "rotor_speed": (math.nan, 1.251, math.nan),
-})
+TABLE3 = MappingProxyType(
+    {
+        # period (s), t_half or t_double (s), cycles to half or double
+        "phugoid": (19.989, 38.401, 1.916),
+        "short_period": (0.920, 0.403, 0.437),
+        "spiral": (math.nan, 140.194, math.nan),
+        "roll": (math.nan, 0.155, math.nan),
+        "dutch_roll": (0.835, 0.819, 0.978),
+        "rotor_speed": (math.nan, 1.251, math.nan),
+    }
+)
 
 TABLE2_AIRSPEED = TABLE1[1].airspeed

@@ -93,9 +93,17 @@ class TrimResult:
 class _Problem:
     """Maps the vector of unknowns to (x, u) and the scaled residuals."""
 
-    def __init__(self, params: AircraftParams, airspeed: float, gamma: float, turn_rate: float,
-                 formulation: Formulation, collective: float | None, omega: float | None,
-                 altitude: float) -> None:
+    def __init__(
+        self,
+        params: AircraftParams,
+        airspeed: float,
+        gamma: float,
+        turn_rate: float,
+        formulation: Formulation,
+        collective: float | None,
+        omega: float | None,
+        altitude: float,
+    ) -> None:
         self.params = params
         self.v = airspeed
         self.gamma = gamma
@@ -126,8 +134,13 @@ class _Problem:
     def initial_guess(self) -> np.ndarray:
         p = self.params
         q = 0.5 * 1.225 * self.v**2
-        guess = [3 * _DEG, min(q * p.airframe.drag_area * 3.0 + 300.0, 0.9 * p.propulsion.max_thrust),
-                 7 * _DEG, -2 * _DEG, 0.0]
+        guess = [
+            3 * _DEG,
+            min(q * p.airframe.drag_area * 3.0 + 300.0, 0.9 * p.propulsion.max_thrust),
+            7 * _DEG,
+            -2 * _DEG,
+            0.0,
+        ]
         if self.form == "autorotation":
             guess[2] = p.rotor.nominal_speed
         if self.turn != 0.0:
@@ -212,8 +225,12 @@ def trim(
     -------
     TrimResult
     """
-    for name, value in (("airspeed", airspeed), ("flight_path_angle", flight_path_angle),
-                        ("turn_rate", turn_rate), ("altitude", altitude)):
+    for name, value in (
+        ("airspeed", airspeed),
+        ("flight_path_angle", flight_path_angle),
+        ("turn_rate", turn_rate),
+        ("altitude", altitude),
+    ):
         if not math.isfinite(value):
             raise ValueError(f"trim: {name} must be finite, got {value!r}")
     if airspeed <= 0:
@@ -227,10 +244,17 @@ def trim(
     if method not in ("least_squares", "nelder-mead"):
         raise ValueError(f"trim: unknown method {method!r}")
 
-    prob = _Problem(params, airspeed, flight_path_angle, turn_rate, formulation, collective,
-                    rotor_speed, altitude)
-    starts = [prob.initial_guess() if initial is None else np.clip(initial, prob.lower,
-                                                                  prob.upper)]
+    prob = _Problem(
+        params,
+        airspeed,
+        flight_path_angle,
+        turn_rate,
+        formulation,
+        collective,
+        rotor_speed,
+        altitude,
+    )
+    starts = [prob.initial_guess() if initial is None else np.clip(initial, prob.lower, prob.upper)]
     if initial is None:
         # a second, differently placed cold start for the edges of the envelope
         alt = starts[0].copy()
@@ -249,9 +273,17 @@ def trim(
 
 def _solve(prob: _Problem, z0: np.ndarray, method: Method) -> np.ndarray:
     if method == "least_squares":
-        sol = optimize.least_squares(prob.residuals, z0, bounds=(prob.lower, prob.upper),
-                                     method="trf", x_scale=np.maximum(np.abs(prob.upper), 1e-3),
-                                     xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=200)
+        sol = optimize.least_squares(
+            prob.residuals,
+            z0,
+            bounds=(prob.lower, prob.upper),
+            method="trf",
+            x_scale=np.maximum(np.abs(prob.upper), 1e-3),
+            xtol=1e-14,
+            ftol=1e-14,
+            gtol=1e-14,
+            max_nfev=200,
+        )
         return np.asarray(sol.x)
     span = prob.upper - prob.lower
 
@@ -262,9 +294,18 @@ def _solve(prob: _Problem, z0: np.ndarray, method: Method) -> np.ndarray:
         return float(np.sum(prob.residuals(z) ** 2))
 
     zn0 = (z0 - prob.lower) / span
-    sol = optimize.minimize(cost, zn0, method="Nelder-Mead",
-                            options={"xatol": 1e-13, "fatol": 1e-24, "maxiter": 40000,
-                                     "maxfev": 40000, "adaptive": True})
+    sol = optimize.minimize(
+        cost,
+        zn0,
+        method="Nelder-Mead",
+        options={
+            "xatol": 1e-13,
+            "fatol": 1e-24,
+            "maxiter": 40000,
+            "maxfev": 40000,
+            "adaptive": True,
+        },
+    )
     return np.asarray(prob.lower + sol.x * span)
 
 
@@ -275,23 +316,44 @@ def _result(prob: _Problem, z: np.ndarray, tol: float) -> TrimResult:
     success = bool(np.max(np.abs(scaled)) < tol)
     mu = float(diagnostics(x, u, prob.params)["mu"])
     mu_valid = prob.params.rotor.valid_advance_ratio
-    at_bound = [n for n, v, lo, hi in zip(prob.names, z, prob.lower, prob.upper, strict=True)
-                if v <= lo + 1e-9 * (hi - lo) or v >= hi - 1e-9 * (hi - lo)]
+    at_bound = [
+        n
+        for n, v, lo, hi in zip(prob.names, z, prob.lower, prob.upper, strict=True)
+        if v <= lo + 1e-9 * (hi - lo) or v >= hi - 1e-9 * (hi - lo)
+    ]
     if success:
-        message = f"trimmed at V = {prob.v:g} m/s (max scaled residual {np.max(np.abs(scaled)):.1e})"
+        message = (
+            f"trimmed at V = {prob.v:g} m/s (max scaled residual {np.max(np.abs(scaled)):.1e})"
+        )
     else:
-        bad = [f"{n} = {xd[i]:+.3e} {unit}" for n, i, unit, s in
-               zip(_EQ_NAMES, _EQS, _EQ_UNITS, scaled, strict=True) if abs(s) >= tol]
-        message = (f"trim failed at V = {prob.v:g} m/s, gamma = {math.degrees(prob.gamma):g} deg: "
-                   f"unbalanced {', '.join(bad)}")
+        bad = [
+            f"{n} = {xd[i]:+.3e} {unit}"
+            for n, i, unit, s in zip(_EQ_NAMES, _EQS, _EQ_UNITS, scaled, strict=True)
+            if abs(s) >= tol
+        ]
+        message = (
+            f"trim failed at V = {prob.v:g} m/s, gamma = {math.degrees(prob.gamma):g} deg: "
+            f"unbalanced {', '.join(bad)}"
+        )
         if at_bound:
             message += f"; unknowns at their bounds: {', '.join(at_bound)}"
     if success and mu > mu_valid:
         success = False
-        message = (f"trim failed at V = {prob.v:g} m/s: the balance closes but the advance ratio "
-                   f"mu = {mu:.3f} is beyond the closed form's validity ({mu_valid:g}; "
-                   "no reverse flow assumed)")
-    return TrimResult(x=x, u=u, residual=xd, success=success, message=message,
-                      airspeed=prob.v, flight_path_angle=prob.gamma, turn_rate=prob.turn,
-                      formulation=prob.form, iterations=prob.evaluations,
-                      unknowns=dict(zip(prob.names, (float(v) for v in z), strict=True)))
+        message = (
+            f"trim failed at V = {prob.v:g} m/s: the balance closes but the advance ratio "
+            f"mu = {mu:.3f} is beyond the closed form's validity ({mu_valid:g}; "
+            "no reverse flow assumed)"
+        )
+    return TrimResult(
+        x=x,
+        u=u,
+        residual=xd,
+        success=success,
+        message=message,
+        airspeed=prob.v,
+        flight_path_angle=prob.gamma,
+        turn_rate=prob.turn,
+        formulation=prob.form,
+        iterations=prob.evaluations,
+        unknowns=dict(zip(prob.names, (float(v) for v in z), strict=True)),
+    )

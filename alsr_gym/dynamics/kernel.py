@@ -82,14 +82,16 @@ N_DIAG = len(D)
 
 
 @nb.njit(cache=True)
-def _cross(ax: float, ay: float, az: float, bx: float, by: float, bz: float
-           ) -> tuple[float, float, float]:
+def _cross(
+    ax: float, ay: float, az: float, bx: float, by: float, bz: float
+) -> tuple[float, float, float]:
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
 
 
 @nb.njit(cache=True)
-def _surface_xz(rho: float, ut: float, wt: float, area: float, slope: float, alpha_add: float,
-                cd0: float) -> tuple[float, float]:
+def _surface_xz(
+    rho: float, ut: float, wt: float, area: float, slope: float, alpha_add: float, cd0: float
+) -> tuple[float, float]:
     """Force (x, z body) of a lifting surface in the body x-z plane."""
     v2 = ut * ut + wt * wt
     if v2 < 1e-12:
@@ -105,8 +107,14 @@ def _surface_xz(rho: float, ut: float, wt: float, area: float, slope: float, alp
 
 
 @nb.njit(cache=True)
-def evaluate(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
-             xdot: np.ndarray, diag: np.ndarray) -> None:
+def evaluate(
+    x: np.ndarray,
+    u: np.ndarray,
+    wind: np.ndarray,
+    pv: np.ndarray,
+    xdot: np.ndarray,
+    diag: np.ndarray,
+) -> None:
     """State derivatives of one aircraft.
 
     Parameters
@@ -168,8 +176,9 @@ def evaluate(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
     for side in range(2):
         de = d_el if side == 0 else d_er
         yy = -ye if side == 0 else ye
-        sfx, sfz = _surface_xz(rho, ut, wt, 0.5 * pv[P.HS_AREA], pv[P.HS_SLOPE],
-                               base - pv[P.TAU_E] * de, pv[P.HS_CD0])
+        sfx, sfz = _surface_xz(
+            rho, ut, wt, 0.5 * pv[P.HS_AREA], pv[P.HS_SLOPE], base - pv[P.TAU_E] * de, pv[P.HS_CD0]
+        )
         fx += sfx
         fz += sfz
         cx, cy, cz = _cross(xh, yy, zh, sfx, 0.0, sfz)
@@ -181,8 +190,9 @@ def evaluate(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
     xv, zv = pv[P.VS_X], pv[P.VS_Z]
     ut = ua + q * zv
     vt = va + r * xv - p * zv
-    sfx, sfy_neg = _surface_xz(rho, ut, -vt, pv[P.VS_AREA], pv[P.VS_SLOPE],
-                               -pv[P.TAU_R] * d_rud, 0.0)
+    sfx, sfy_neg = _surface_xz(
+        rho, ut, -vt, pv[P.VS_AREA], pv[P.VS_SLOPE], -pv[P.TAU_R] * d_rud, 0.0
+    )
     sfy = -sfy_neg
     fx += sfx
     fy += sfy
@@ -227,10 +237,26 @@ def evaluate(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
             # paper: hover-value inflow from the weight, v_h^2 = W / (2 rho A)
             ct_fixed = pv[P.MASS] * pv[P.GRAVITY] / (rho * a_disk * tip * tip)
         ct_s, ch_s, cq_s, a1s, b1s, nu, lam, iters, conv = rotor_closed_form(
-            mu_c, lam_s, th0, a1c, b1c, p / om, q / om, ct_fixed, pv[P.LIFT_SLOPE], sigma,
-            pv[P.LOCK], pv[P.CD0], pv[P.CD2], pv[P.DIRECTION], pv[P.A1S_DERIVED] > 0.5,
-            pv[P.B1S_FACTOR], np.nan, pv[P.CD_ON_COLLECTIVE] > 0.5,
-            pv[P.KAPPA_I])
+            mu_c,
+            lam_s,
+            th0,
+            a1c,
+            b1c,
+            p / om,
+            q / om,
+            ct_fixed,
+            pv[P.LIFT_SLOPE],
+            sigma,
+            pv[P.LOCK],
+            pv[P.CD0],
+            pv[P.CD2],
+            pv[P.DIRECTION],
+            pv[P.A1S_DERIVED] > 0.5,
+            pv[P.B1S_FACTOR],
+            np.nan,
+            pv[P.CD_ON_COLLECTIVE] > 0.5,
+            pv[P.KAPPA_I],
+        )
         qdyn = rho * a_disk * tip * tip
         thrust = ct_s * sigma * qdyn
         hforce = ch_s * sigma * qdyn
@@ -324,8 +350,9 @@ def evaluate(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
 
 
 @nb.njit(cache=True)
-def outputs_one(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
-                y: np.ndarray) -> None:
+def outputs_one(
+    x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, y: np.ndarray
+) -> None:
     """Output vector y (13,) of one aircraft (paper order, see :mod:`.spec`)."""
     xd = np.empty(13)
     dg = np.empty(N_DIAG)
@@ -346,24 +373,43 @@ def outputs_one(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
 
 
 @nb.njit(cache=True)
-def derivatives_batch(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
-                      xdot: np.ndarray, diag: np.ndarray) -> None:
+def derivatives_batch(
+    x: np.ndarray,
+    u: np.ndarray,
+    wind: np.ndarray,
+    pv: np.ndarray,
+    xdot: np.ndarray,
+    diag: np.ndarray,
+) -> None:
     """Serial batch loop: x (N, 13), u (N, 7), wind (N, 3) -> xdot (N, 13), diag (N, N_DIAG)."""
     for i in range(x.shape[0]):
         evaluate(x[i], u[i], wind[i], pv, xdot[i], diag[i])
 
 
 @nb.njit(cache=True, parallel=True)
-def derivatives_batch_parallel(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
-                               xdot: np.ndarray, diag: np.ndarray) -> None:
+def derivatives_batch_parallel(
+    x: np.ndarray,
+    u: np.ndarray,
+    wind: np.ndarray,
+    pv: np.ndarray,
+    xdot: np.ndarray,
+    diag: np.ndarray,
+) -> None:
     """Threaded batch loop over the same kernel (for large N)."""
     for i in nb.prange(x.shape[0]):
         evaluate(x[i], u[i], wind[i], pv, xdot[i], diag[i])
 
 
 @nb.njit(cache=True)
-def rk4_one(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, dt: float,
-            substeps: int, out: np.ndarray) -> None:
+def rk4_one(
+    x: np.ndarray,
+    u: np.ndarray,
+    wind: np.ndarray,
+    pv: np.ndarray,
+    dt: float,
+    substeps: int,
+    out: np.ndarray,
+) -> None:
     """Advance one aircraft by ``dt`` seconds with ``substeps`` classical RK4 steps.
 
     Controls and wind are held over the step.
@@ -393,16 +439,30 @@ def rk4_one(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, dt: 
 
 
 @nb.njit(cache=True)
-def rk4_batch(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, dt: float,
-              substeps: int, out: np.ndarray) -> None:
+def rk4_batch(
+    x: np.ndarray,
+    u: np.ndarray,
+    wind: np.ndarray,
+    pv: np.ndarray,
+    dt: float,
+    substeps: int,
+    out: np.ndarray,
+) -> None:
     """Serial batch of :func:`rk4_one`."""
     for i in range(x.shape[0]):
         rk4_one(x[i], u[i], wind[i], pv, dt, substeps, out[i])
 
 
 @nb.njit(cache=True, parallel=True)
-def rk4_batch_parallel(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray,
-                       dt: float, substeps: int, out: np.ndarray) -> None:
+def rk4_batch_parallel(
+    x: np.ndarray,
+    u: np.ndarray,
+    wind: np.ndarray,
+    pv: np.ndarray,
+    dt: float,
+    substeps: int,
+    out: np.ndarray,
+) -> None:
     """Threaded batch of :func:`rk4_one`."""
     for i in nb.prange(x.shape[0]):
         rk4_one(x[i], u[i], wind[i], pv, dt, substeps, out[i])

@@ -35,13 +35,13 @@ def _as_batch(name: str, a: object, width: int, n: int | None) -> np.ndarray:
         arr = np.broadcast_to(arr, (n, width))
     if not np.all(np.isfinite(arr)):
         bad = np.argwhere(~np.isfinite(arr))[0]
-        raise ValueError(f"{name} is not finite (first bad entry at row {bad[0]}, "
-                         f"column {bad[1]})")
+        raise ValueError(f"{name} is not finite (first bad entry at row {bad[0]}, column {bad[1]})")
     return np.ascontiguousarray(arr)
 
 
-def _prepare(x: object, u: object, wind: object | None
-             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+def _prepare(
+    x: object, u: object, wind: object | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
     xa = np.asarray(x, dtype=np.float64)
     single = xa.ndim == 1
     xb = _as_batch("x", xa, N_STATES, None)
@@ -57,8 +57,9 @@ def _check_params(params: AircraftParams) -> np.ndarray:
     return params.packed
 
 
-def derivatives(x: np.ndarray, u: np.ndarray, params: AircraftParams,
-                wind: np.ndarray | None = None) -> np.ndarray:
+def derivatives(
+    x: np.ndarray, u: np.ndarray, params: AircraftParams, wind: np.ndarray | None = None
+) -> np.ndarray:
     """State derivatives dx/dt of the autogyro-mode model.
 
     Parameters
@@ -93,8 +94,9 @@ def derivatives(x: np.ndarray, u: np.ndarray, params: AircraftParams,
     return out[0] if single else out
 
 
-def diagnostics(x: np.ndarray, u: np.ndarray, params: AircraftParams,
-                wind: np.ndarray | None = None) -> dict[str, np.ndarray]:
+def diagnostics(
+    x: np.ndarray, u: np.ndarray, params: AircraftParams, wind: np.ndarray | None = None
+) -> dict[str, np.ndarray]:
     """Rotor and airframe quantities behind :func:`derivatives`.
 
     Returns a dict keyed by the lower-case names of :class:`~alsr_gym.dynamics.kernel.D`
@@ -111,8 +113,9 @@ def diagnostics(x: np.ndarray, u: np.ndarray, params: AircraftParams,
     return {d.name.lower(): (diag[0, d] if single else diag[:, d].copy()) for d in D}
 
 
-def outputs(x: np.ndarray, u: np.ndarray, params: AircraftParams,
-            wind: np.ndarray | None = None) -> np.ndarray:
+def outputs(
+    x: np.ndarray, u: np.ndarray, params: AircraftParams, wind: np.ndarray | None = None
+) -> np.ndarray:
     """Output vector y (the paper's order, :class:`~alsr_gym.dynamics.OutputIdx`).
 
     Parameters
@@ -139,8 +142,14 @@ def outputs(x: np.ndarray, u: np.ndarray, params: AircraftParams,
     return y[0] if single else y
 
 
-def rk4_step(x: np.ndarray, u: np.ndarray, params: AircraftParams, dt: float,
-             substeps: int = 1, wind: np.ndarray | None = None) -> np.ndarray:
+def rk4_step(
+    x: np.ndarray,
+    u: np.ndarray,
+    params: AircraftParams,
+    dt: float,
+    substeps: int = 1,
+    wind: np.ndarray | None = None,
+) -> np.ndarray:
     """Advance the state by ``dt`` seconds with ``substeps`` fixed RK4 steps.
 
     Parameters

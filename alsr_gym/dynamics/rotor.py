@@ -76,9 +76,11 @@ def rotor_closed_form(
     # a1s = A0 + A_nu nu (Prouty; first-term denominator printed or derived)
     den1 = (1.0 - 0.5 * mu2) if a1s_derived else (1.0 + 0.5 * mu2)
     den2 = 1.0 - 0.5 * mu2
-    a0 = (mu / den1 * (8.0 / 3.0 * theta0 + 2.0 * lam_s)
-          - (1.0 + 1.5 * mu2) / den2 * b1_cyc
-          + (-16.0 / lock * qbar + direction * pbar) / den2)
+    a0 = (
+        mu / den1 * (8.0 / 3.0 * theta0 + 2.0 * lam_s)
+        - (1.0 + 1.5 * mu2) / den2 * b1_cyc
+        + (-16.0 / lock * qbar + direction * pbar) / den2
+    )
     a_nu = -2.0 * mu / den1
     # lambda' = lambda_s + mu a1s - nu = L0 + L_nu nu
     l0 = lam_s + mu * a0
@@ -90,7 +92,8 @@ def rotor_closed_form(
     live = math.isnan(ct_fixed)
 
     # Glauert momentum inflow nu = kappa_i C_T / (2 sqrt(mu^2 + lambda'^2)), valid at all
-    # TPP angles, kappa_i the induced-power factor of a non-uniform wake; solved by a damped Newton iteration on f(nu) = 2 nu S - C_T.
+    # TPP angles, kappa_i the induced-power factor of a non-uniform wake; solved by a
+    # damped Newton iteration on f(nu) = 2 nu S - C_T.
     if math.isnan(nu0):
         lam = l0
         ct = sigma * k_t * (c_th * theta0 + c_la * lam) if live else ct_fixed
@@ -131,13 +134,14 @@ def rotor_closed_form(
     alpha_mean = theta0 if cd_on_collective else 6.0 * ct_s / a
     cd = cd0 + cd2 * alpha_mean * alpha_mean
     # torque, + decelerating (Prouty)
-    cq_s = (cd / 8.0 * (1.0 + mu2)
-            - k_t * lam * (theta0 / 3.0 * (2.0 - mu2) + lam * (1.0 + 0.5 * mu2)))
+    cq_s = cd / 8.0 * (1.0 + mu2) - k_t * lam * (
+        theta0 / 3.0 * (2.0 - mu2) + lam * (1.0 + 0.5 * mu2)
+    )
     # H-force from the energy balance C_H = [cd/8 (1 + 3 mu^2) - lambda' C_T - C_Q] / mu,
     # with the common factor mu^2 cancelled so it stays finite as mu -> 0
     ch_s = mu * (cd / 4.0 + k_t * lam * (theta0 * (1.0 / 3.0 - 1.5 * mu2) + lam))
     # lateral flapping: inflow-gradient term and rate terms (Prouty)
-    b1s = (a1_cyc
-           + (direction * b1s_factor * nu + (-16.0 / lock * pbar - direction * qbar))
-           / (1.0 + 0.5 * mu2))
+    b1s = a1_cyc + (direction * b1s_factor * nu + (-16.0 / lock * pbar - direction * qbar)) / (
+        1.0 + 0.5 * mu2
+    )
     return ct_s, ch_s, cq_s, a1s, b1s, nu, lam, it, converged

@@ -118,8 +118,17 @@ class RotorParams:
 
     def __post_init__(self) -> None:
         _check_finite(self)
-        _check_positive(self, "radius", "chord", "lift_slope", "lock_number", "polar_inertia",
-                        "nominal_speed", "min_speed", "max_advance_ratio")
+        _check_positive(
+            self,
+            "radius",
+            "chord",
+            "lift_slope",
+            "lock_number",
+            "polar_inertia",
+            "nominal_speed",
+            "min_speed",
+            "max_advance_ratio",
+        )
         _check_nonnegative(self, "cd0", "cd2")
         if not isinstance(self.n_blades, int) or self.n_blades < 1:
             raise ValueError(f"RotorParams.n_blades must be a positive int, got {self.n_blades!r}")
@@ -210,9 +219,17 @@ class TailParams:
 
     def __post_init__(self) -> None:
         _check_finite(self)
-        _check_nonnegative(self, "hs_area", "hs_lift_slope", "hs_cd0", "vs_area",
-                           "vs_lift_slope", "elevon_effectiveness", "rudder_effectiveness",
-                           "elevon_arm")
+        _check_nonnegative(
+            self,
+            "hs_area",
+            "hs_lift_slope",
+            "hs_cd0",
+            "vs_area",
+            "vs_lift_slope",
+            "elevon_effectiveness",
+            "rudder_effectiveness",
+            "elevon_arm",
+        )
         _check_range(self, "hs_incidence", -0.5, 0.5)
 
 
@@ -261,8 +278,11 @@ class MassParams:
         if self.ixx * self.izz - self.ixz**2 <= 0:
             raise ValueError("MassParams.ixz: inertia tensor not positive definite")
         # triangle inequalities of a physical body
-        if (self.ixx + self.iyy < self.izz or self.iyy + self.izz < self.ixx
-                or self.ixx + self.izz < self.iyy):
+        if (
+            self.ixx + self.iyy < self.izz
+            or self.iyy + self.izz < self.ixx
+            or self.ixx + self.izz < self.iyy
+        ):
             raise ValueError("MassParams.ixx/iyy/izz violate the triangle inequality")
 
 
@@ -306,16 +326,21 @@ class ModelOptions:
     def __post_init__(self) -> None:
         _check_finite(self)
         if self.profile_drag not in ("loading", "collective"):
-            raise ValueError("ModelOptions.profile_drag must be 'loading' or 'collective', "
-                             f"got {self.profile_drag!r}")
+            raise ValueError(
+                "ModelOptions.profile_drag must be 'loading' or 'collective', "
+                f"got {self.profile_drag!r}"
+            )
         if self.inflow not in ("live", "paper"):
             raise ValueError(f"ModelOptions.inflow must be 'live' or 'paper', got {self.inflow!r}")
         if self.a1s_denominator not in ("printed", "derived"):
-            raise ValueError("ModelOptions.a1s_denominator must be 'printed' or 'derived', "
-                             f"got {self.a1s_denominator!r}")
+            raise ValueError(
+                "ModelOptions.a1s_denominator must be 'printed' or 'derived', "
+                f"got {self.a1s_denominator!r}"
+            )
         if self.atmosphere not in ("constant", "isa"):
-            raise ValueError("ModelOptions.atmosphere must be 'constant' or 'isa', "
-                             f"got {self.atmosphere!r}")
+            raise ValueError(
+                f"ModelOptions.atmosphere must be 'constant' or 'isa', got {self.atmosphere!r}"
+            )
         _check_range(self, "b1s_inflow_factor", 0.0, 5.0)
         _check_range(self, "field_elevation", -500.0, 11000.0)
 
@@ -335,9 +360,14 @@ class AircraftParams:
     def __post_init__(self) -> None:
         _check_finite(self)
         _check_positive(self, "gravity")
-        for name, cls in (("rotor", RotorParams), ("airframe", AirframeParams),
-                          ("tail", TailParams), ("propulsion", PropulsionParams),
-                          ("mass", MassParams), ("options", ModelOptions)):
+        for name, cls in (
+            ("rotor", RotorParams),
+            ("airframe", AirframeParams),
+            ("tail", TailParams),
+            ("propulsion", PropulsionParams),
+            ("mass", MassParams),
+            ("options", ModelOptions),
+        ):
             if not isinstance(getattr(self, name), cls):
                 raise ValueError(f"AircraftParams.{name} must be a {cls.__name__}")
 

@@ -69,8 +69,14 @@ N_PARAMS = len(P)
 
 def pack(params: AircraftParams) -> np.ndarray:
     """Flatten ``params`` into the kernel's parameter vector, shape (N_PARAMS,)."""
-    r, a, t, pr, m, o = (params.rotor, params.airframe, params.tail, params.propulsion,
-                         params.mass, params.options)
+    r, a, t, pr, m, o = (
+        params.rotor,
+        params.airframe,
+        params.tail,
+        params.propulsion,
+        params.mass,
+        params.options,
+    )
     v = np.empty(N_PARAMS)
     v[P.R] = r.radius
     v[P.SIGMA] = r.solidity

@@ -18,6 +18,7 @@ Two presets, one per inflow model (MODEL.md section 6):
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from types import MappingProxyType
 from typing import Literal
@@ -25,6 +26,7 @@ from typing import Literal
 from .components import (
     AircraftParams,
     AirframeParams,
+    InflowModel,
     MassParams,
     ModelOptions,
     PropulsionParams,
@@ -45,141 +47,155 @@ class Source:
 
 _DEG = math.pi / 180.0
 
-SOURCES = MappingProxyType({
-    "calibrated": Source("calibrated", "every entry of PAPER_FIT / LIVE_FIT overrides the"
-                         " estimate below; fitted to Tables 1-2 within the bounds of"
-                         " alsr_gym.analysis.calibrate.DEFAULT_UNKNOWNS"),
-    "rotor.radius": Source("derived", "mu = 0.22 at 34 m/s and 0.34 at 53 m/s, Omega = 100"),
-    "rotor.n_blades": Source("paper", "two-bladed rotor/wing"),
-    "rotor.chord": Source("estimate", "MODEL.md s.5 back-fit, sigma = 0.108"),
-    "rotor.lift_slope": Source("estimate", "thin-aerofoil 2 pi less thickness losses"),
-    "rotor.cd0": Source("estimate", "thick elliptical blunt section; MODEL.md s.5"),
-    "rotor.cd2": Source("estimate", "drag rise with blade loading (paper: c_d rises with"
-                        " collective)"),
-    "rotor.lock_number": Source("estimate", "heavy rigid blades; MODEL.md s.5 back-fit"),
-    "rotor.polar_inertia": Source("estimate", "from the rotor-speed root; MODEL.md s.5"),
-    "rotor.shaft_tilt": Source("paper", "shaft tilted 5 deg aft"),
-    "rotor.hub_x": Source("estimate", "hub slightly aft of the c.g. (paper); MODEL.md s.5"),
-    "rotor.hub_z": Source("estimate", "MODEL.md s.5 back-fit"),
-    "rotor.nominal_speed": Source("paper", "Omega = 100 rad/s at every trim"),
-    "rotor.direction": Source("paper", "counter-clockwise seen from above"),
-    "airframe.drag_area": Source("estimate", "fuselage + hub + tail, from Table 1's T_prop"),
-    "tail.*": Source("estimate", "MODEL.md s.5 back-fit (layout from the paper)"),
-    "propulsion.thrust_z": Source("estimate", "thrust line 0.05 m below the c.g."),
-    "propulsion.max_thrust": Source("estimate", "Table 1's largest T_prop, 998 N, with margin"),
-    "mass.mass": Source("estimate", "thrust ~ weight, 170 lb of fuel; MODEL.md s.5"),
-    "mass.i*": Source("estimate", "MODEL.md s.5 back-fit with the hub height"),
-    "options.b1s_inflow_factor": Source("estimate", "reproduces Table 1's A1; MODEL.md s.3"),
-})
+SOURCES = MappingProxyType(
+    {
+        "calibrated": Source(
+            "calibrated",
+            "every entry of PAPER_FIT / LIVE_FIT overrides the"
+            " estimate below; fitted to Tables 1-2 within the bounds of"
+            " alsr_gym.analysis.calibrate.DEFAULT_UNKNOWNS",
+        ),
+        "rotor.radius": Source("derived", "mu = 0.22 at 34 m/s and 0.34 at 53 m/s, Omega = 100"),
+        "rotor.n_blades": Source("paper", "two-bladed rotor/wing"),
+        "rotor.chord": Source("estimate", "MODEL.md s.5 back-fit, sigma = 0.108"),
+        "rotor.lift_slope": Source("estimate", "thin-aerofoil 2 pi less thickness losses"),
+        "rotor.cd0": Source("estimate", "thick elliptical blunt section; MODEL.md s.5"),
+        "rotor.cd2": Source(
+            "estimate", "drag rise with blade loading (paper: c_d rises with collective)"
+        ),
+        "rotor.lock_number": Source("estimate", "heavy rigid blades; MODEL.md s.5 back-fit"),
+        "rotor.polar_inertia": Source("estimate", "from the rotor-speed root; MODEL.md s.5"),
+        "rotor.shaft_tilt": Source("paper", "shaft tilted 5 deg aft"),
+        "rotor.hub_x": Source("estimate", "hub slightly aft of the c.g. (paper); MODEL.md s.5"),
+        "rotor.hub_z": Source("estimate", "MODEL.md s.5 back-fit"),
+        "rotor.nominal_speed": Source("paper", "Omega = 100 rad/s at every trim"),
+        "rotor.direction": Source("paper", "counter-clockwise seen from above"),
+        "airframe.drag_area": Source("estimate", "fuselage + hub + tail, from Table 1's T_prop"),
+        "tail.*": Source("estimate", "MODEL.md s.5 back-fit (layout from the paper)"),
+        "propulsion.thrust_z": Source("estimate", "thrust line 0.05 m below the c.g."),
+        "propulsion.max_thrust": Source("estimate", "Table 1's largest T_prop, 998 N, with margin"),
+        "mass.mass": Source("estimate", "thrust ~ weight, 170 lb of fuel; MODEL.md s.5"),
+        "mass.i*": Source("estimate", "MODEL.md s.5 back-fit with the hub height"),
+        "options.b1s_inflow_factor": Source("estimate", "reproduces Table 1's A1; MODEL.md s.3"),
+    }
+)
 
 
 # Fitted by ``alsr-gym calibrate --variant paper`` (alsr_gym.analysis.calibrate, the
 # DEFAULT_UNKNOWNS and their bounds) from the section-5 estimate, with the profile drag
 # on the collective; residuals in units of the paper tolerance (|r| <= 1 within it).
-PAPER_FIT = MappingProxyType({
-    "rotor.lift_slope": 5.39672,
-    "mass.mass": 288.159,
-    "rotor.induced_power_factor": 1.53172,
-    "rotor.cd0": 0.0165669,
-    "rotor.cd2": 0.545704,
-    "rotor.lock_number": 1.91045,
-    "rotor.polar_inertia": 10.4609,
-    "rotor.hub_x": -0.0957818,
-    "rotor.hub_z": -0.679092,
-    "airframe.drag_area": 0.0981214,
-    "tail.hs_area": 0.722982,
-    "tail.hs_incidence": -0.0346519,
-    "tail.vs_area": 1.55633,
-    "tail.vs_z": 0.299013,
-    "propulsion.thrust_z": -0.0742549,
-    "mass.ixx": 35.6134,
-    "mass.iyy": 123.709,
-    "mass.izz": 159.322,
-    "mass.ixz": -1.52189,
-    "options.b1s_inflow_factor": 1.38495,
-})
-PAPER_FIT_RESIDUALS = MappingProxyType({
-    "trim34.theta": 0.265,
-    "trim34.T_prop": -0.112,
-    "trim34.theta_0": 0.102,
-    "trim34.A1": -0.462,
-    "trim34.B1": -0.197,
-    "trim53.theta": 0.734,
-    "trim53.T_prop": 0.212,
-    "trim53.theta_0": 0.071,
-    "trim53.A1": 0.29,
-    "trim53.B1": 0.48,
-    "trim75.theta": 0.492,
-    "trim75.T_prop": -0.1,
-    "trim75.theta_0": -0.213,
-    "trim75.A1": 0.685,
-    "trim75.B1": -0.059,
-    "eig.phugoid.re": -0.126,
-    "eig.phugoid.im": -0.051,
-    "eig.short_period.re": -0.153,
-    "eig.short_period.im": -0.066,
-    "eig.spiral.re": -0.504,
-    "eig.spiral.im": 0.0,
-    "eig.roll.re": 0.003,
-    "eig.roll.im": 0.0,
-    "eig.dutch_roll.re": -0.316,
-    "eig.dutch_roll.im": -0.1,
-    "eig.rotor_speed.re": 0.192,
-    "eig.rotor_speed.im": 0.0,
-})
+PAPER_FIT = MappingProxyType(
+    {
+        "rotor.lift_slope": 5.39672,
+        "mass.mass": 288.159,
+        "rotor.induced_power_factor": 1.53172,
+        "rotor.cd0": 0.0165669,
+        "rotor.cd2": 0.545704,
+        "rotor.lock_number": 1.91045,
+        "rotor.polar_inertia": 10.4609,
+        "rotor.hub_x": -0.0957818,
+        "rotor.hub_z": -0.679092,
+        "airframe.drag_area": 0.0981214,
+        "tail.hs_area": 0.722982,
+        "tail.hs_incidence": -0.0346519,
+        "tail.vs_area": 1.55633,
+        "tail.vs_z": 0.299013,
+        "propulsion.thrust_z": -0.0742549,
+        "mass.ixx": 35.6134,
+        "mass.iyy": 123.709,
+        "mass.izz": 159.322,
+        "mass.ixz": -1.52189,
+        "options.b1s_inflow_factor": 1.38495,
+    }
+)
+PAPER_FIT_RESIDUALS = MappingProxyType(
+    {
+        "trim34.theta": 0.265,
+        "trim34.T_prop": -0.112,
+        "trim34.theta_0": 0.102,
+        "trim34.A1": -0.462,
+        "trim34.B1": -0.197,
+        "trim53.theta": 0.734,
+        "trim53.T_prop": 0.212,
+        "trim53.theta_0": 0.071,
+        "trim53.A1": 0.29,
+        "trim53.B1": 0.48,
+        "trim75.theta": 0.492,
+        "trim75.T_prop": -0.1,
+        "trim75.theta_0": -0.213,
+        "trim75.A1": 0.685,
+        "trim75.B1": -0.059,
+        "eig.phugoid.re": -0.126,
+        "eig.phugoid.im": -0.051,
+        "eig.short_period.re": -0.153,
+        "eig.short_period.im": -0.066,
+        "eig.spiral.re": -0.504,
+        "eig.spiral.im": 0.0,
+        "eig.roll.re": 0.003,
+        "eig.roll.im": 0.0,
+        "eig.dutch_roll.re": -0.316,
+        "eig.dutch_roll.im": -0.1,
+        "eig.rotor_speed.re": 0.192,
+        "eig.rotor_speed.im": 0.0,
+    }
+)
 
 # The same fit with the live Glauert inflow (``--variant live``).
-LIVE_FIT = MappingProxyType({
-    "rotor.lift_slope": 5.38607,
-    "mass.mass": 287.995,
-    "rotor.induced_power_factor": 1.50348,
-    "rotor.cd0": 0.0193266,
-    "rotor.cd2": 0.375759,
-    "rotor.lock_number": 1.97532,
-    "rotor.polar_inertia": 12.8329,
-    "rotor.hub_x": -0.0464834,
-    "rotor.hub_z": -0.643857,
-    "airframe.drag_area": 0.10289,
-    "tail.hs_area": 0.611232,
-    "tail.hs_incidence": -0.0306897,
-    "tail.vs_area": 0.999027,
-    "tail.vs_z": 0.255485,
-    "propulsion.thrust_z": -0.199934,
-    "mass.ixx": 31.145,
-    "mass.iyy": 99.855,
-    "mass.izz": 103.747,
-    "mass.ixz": 0.887717,
-    "options.b1s_inflow_factor": 1.4133,
-})
-LIVE_FIT_RESIDUALS = MappingProxyType({
-    "trim34.theta": 0.115,
-    "trim34.T_prop": -0.041,
-    "trim34.theta_0": 0.061,
-    "trim34.A1": -0.43,
-    "trim34.B1": -0.144,
-    "trim53.theta": 0.855,
-    "trim53.T_prop": 0.211,
-    "trim53.theta_0": -0.07,
-    "trim53.A1": 0.255,
-    "trim53.B1": 0.59,
-    "trim75.theta": 0.19,
-    "trim75.T_prop": -0.107,
-    "trim75.theta_0": -0.158,
-    "trim75.A1": 0.623,
-    "trim75.B1": -0.139,
-    "eig.phugoid.re": -0.822,
-    "eig.phugoid.im": -1.979,
-    "eig.short_period.re": -0.386,
-    "eig.short_period.im": -0.25,
-    "eig.spiral.re": -0.435,
-    "eig.spiral.im": 0.0,
-    "eig.roll.re": 0.027,
-    "eig.roll.im": 0.0,
-    "eig.dutch_roll.re": -0.194,
-    "eig.dutch_roll.im": -0.056,
-    "eig.rotor_speed.re": -0.083,
-    "eig.rotor_speed.im": 0.0,
-})
+LIVE_FIT = MappingProxyType(
+    {
+        "rotor.lift_slope": 5.38607,
+        "mass.mass": 287.995,
+        "rotor.induced_power_factor": 1.50348,
+        "rotor.cd0": 0.0193266,
+        "rotor.cd2": 0.375759,
+        "rotor.lock_number": 1.97532,
+        "rotor.polar_inertia": 12.8329,
+        "rotor.hub_x": -0.0464834,
+        "rotor.hub_z": -0.643857,
+        "airframe.drag_area": 0.10289,
+        "tail.hs_area": 0.611232,
+        "tail.hs_incidence": -0.0306897,
+        "tail.vs_area": 0.999027,
+        "tail.vs_z": 0.255485,
+        "propulsion.thrust_z": -0.199934,
+        "mass.ixx": 31.145,
+        "mass.iyy": 99.855,
+        "mass.izz": 103.747,
+        "mass.ixz": 0.887717,
+        "options.b1s_inflow_factor": 1.4133,
+    }
+)
+LIVE_FIT_RESIDUALS = MappingProxyType(
+    {
+        "trim34.theta": 0.115,
+        "trim34.T_prop": -0.041,
+        "trim34.theta_0": 0.061,
+        "trim34.A1": -0.43,
+        "trim34.B1": -0.144,
+        "trim53.theta": 0.855,
+        "trim53.T_prop": 0.211,
+        "trim53.theta_0": -0.07,
+        "trim53.A1": 0.255,
+        "trim53.B1": 0.59,
+        "trim75.theta": 0.19,
+        "trim75.T_prop": -0.107,
+        "trim75.theta_0": -0.158,
+        "trim75.A1": 0.623,
+        "trim75.B1": -0.139,
+        "eig.phugoid.re": -0.822,
+        "eig.phugoid.im": -1.979,
+        "eig.short_period.re": -0.386,
+        "eig.short_period.im": -0.25,
+        "eig.spiral.re": -0.435,
+        "eig.spiral.im": 0.0,
+        "eig.roll.re": 0.027,
+        "eig.roll.im": 0.0,
+        "eig.dutch_roll.re": -0.194,
+        "eig.dutch_roll.im": -0.056,
+        "eig.rotor_speed.re": -0.083,
+        "eig.rotor_speed.im": 0.0,
+    }
+)
 
 
 def _set(params: AircraftParams, path: str, value: float) -> AircraftParams:
@@ -187,7 +203,7 @@ def _set(params: AircraftParams, path: str, value: float) -> AircraftParams:
     return replace(params, **{head: replace(getattr(params, head), **{name: value})})
 
 
-def _fitted(inflow: str, fit: MappingProxyType) -> AircraftParams:  # type: ignore[type-arg]
+def _fitted(inflow: InflowModel, fit: Mapping[str, float]) -> AircraftParams:
     p = _base()
     p = replace(p, options=replace(p.options, inflow=inflow, profile_drag="collective"))
     for path, value in fit.items():
@@ -198,15 +214,34 @@ def _fitted(inflow: str, fit: MappingProxyType) -> AircraftParams:  # type: igno
 def _base() -> AircraftParams:
     return AircraftParams(
         rotor=RotorParams(
-            radius=1.55, n_blades=2, chord=0.262, lift_slope=5.73, cd0=0.033, cd2=0.0,
-            lock_number=2.75, polar_inertia=16.6, shaft_tilt=5.0 * _DEG,
-            hub_x=-0.17, hub_z=-0.71, nominal_speed=100.0,
+            radius=1.55,
+            n_blades=2,
+            chord=0.262,
+            lift_slope=5.73,
+            cd0=0.033,
+            cd2=0.0,
+            lock_number=2.75,
+            polar_inertia=16.6,
+            shaft_tilt=5.0 * _DEG,
+            hub_x=-0.17,
+            hub_z=-0.71,
+            nominal_speed=100.0,
         ),
         airframe=AirframeParams(drag_area=0.089),
         tail=TailParams(
-            hs_area=0.70, hs_lift_slope=3.5, hs_x=-1.4, hs_z=0.0, hs_incidence=-2.5 * _DEG,
-            hs_cd0=0.01, elevon_effectiveness=0.27, elevon_arm=0.5,
-            vs_area=1.25, vs_lift_slope=2.5, vs_x=-1.4, vs_z=-0.13, rudder_effectiveness=0.081,
+            hs_area=0.70,
+            hs_lift_slope=3.5,
+            hs_x=-1.4,
+            hs_z=0.0,
+            hs_incidence=-2.5 * _DEG,
+            hs_cd0=0.01,
+            elevon_effectiveness=0.27,
+            elevon_arm=0.5,
+            vs_area=1.25,
+            vs_lift_slope=2.5,
+            vs_x=-1.4,
+            vs_z=-0.13,
+            rudder_effectiveness=0.081,
         ),
         propulsion=PropulsionParams(thrust_x=0.0, thrust_z=0.05, max_thrust=1500.0),
         mass=MassParams(mass=306.0, ixx=27.0, iyy=126.0, izz=131.0, ixz=10.0),
@@ -232,11 +267,13 @@ def alsr_av_paper() -> AircraftParams:
     return _fitted("paper", PAPER_FIT)
 
 
-PRESETS = MappingProxyType({
-    "alsr_av": alsr_av,
-    "alsr_av_paper": alsr_av_paper,
-    "alsr_av_section5": alsr_av_section5,
-})
+PRESETS = MappingProxyType(
+    {
+        "alsr_av": alsr_av,
+        "alsr_av_paper": alsr_av_paper,
+        "alsr_av_section5": alsr_av_section5,
+    }
+)
 
 
 def preset(name: str) -> AircraftParams:

@@ -18,8 +18,9 @@ def lin53(params: AircraftParams) -> LinearModel:
     return linearize(tr.x, tr.u, params)
 
 
-def test_central_agrees_with_other_step_and_forward(params: AircraftParams,
-                                                     lin53: LinearModel) -> None:
+def test_central_agrees_with_other_step_and_forward(
+    params: AircraftParams, lin53: LinearModel
+) -> None:
     other = linearize(lin53.x0, lin53.u0, params, step=1e-4)
     fwd = linearize(lin53.x0, lin53.u0, params, step=1e-7, scheme="forward")
     scale_a = np.abs(lin53.A).max()
@@ -65,10 +66,10 @@ def test_to_control(lin53: LinearModel) -> None:
 
 @pytest.mark.parametrize(("zeta", "wn"), [(0.244, 7.04), (-0.0573, 0.315), (0.7, 2.0)])
 def test_characteristics_of_a_second_order_system(zeta: float, wn: float) -> None:
-    a = np.array([[0.0, 1.0], [-wn**2, -2 * zeta * wn]])
+    a = np.array([[0.0, 1.0], [-(wn**2), -2 * zeta * wn]])
     ((lam, z, w),) = second_order_modes(a)
     assert z == pytest.approx(zeta, rel=1e-10) and w == pytest.approx(wn, rel=1e-10)
-    z2, w2, period, t_half, cycles = characteristics(lam)
+    _z2, _w2, period, t_half, cycles = characteristics(lam)
     wd = wn * math.sqrt(1 - zeta**2)
     assert period == pytest.approx(2 * math.pi / wd)
     assert t_half == pytest.approx(math.log(2) / abs(zeta * wn))
@@ -77,7 +78,7 @@ def test_characteristics_of_a_second_order_system(zeta: float, wn: float) -> Non
 
 def _oscillator(a: np.ndarray, i: int, j: int, zeta: float, wn: float) -> None:
     a[i, j] = 1.0
-    a[j, i] = -wn**2
+    a[j, i] = -(wn**2)
     a[j, j] = -2 * zeta * wn
 
 
@@ -89,8 +90,15 @@ def test_modes_names_a_hand_built_aircraft() -> None:
     _oscillator(a, S.V, S.R, 0.11, 7.5)  # Dutch roll
     a[S.P, S.P], a[S.PHI, S.PHI], a[S.OMEGA, S.OMEGA] = -4.5, 0.005, -0.55
     a[S.PHI, S.P] = 1.0  # roll feeds bank: couples, as in an aircraft
-    lin = LinearModel(A=a, B=np.zeros((13, 7)), C=np.eye(13), D=np.zeros((13, 7)),
-                      x0=np.zeros(13), u0=np.zeros(7), y0=np.zeros(13))
+    lin = LinearModel(
+        A=a,
+        B=np.zeros((13, 7)),
+        C=np.eye(13),
+        D=np.zeros((13, 7)),
+        x0=np.zeros(13),
+        u0=np.zeros(7),
+        y0=np.zeros(13),
+    )
     ma = modes(lin)
     assert ma["phugoid"].damping_ratio == pytest.approx(-0.05)
     assert ma["phugoid"].natural_frequency == pytest.approx(0.3)
@@ -107,8 +115,14 @@ def test_modes_are_named_the_same_across_the_envelope(params: AircraftParams) ->
     for speed in (34.0, 45.0, 53.0, 64.0, 75.0):
         tr = trim(params, speed)
         ma = modes(linearize(tr.x, tr.u, params))
-        assert set(ma.modes) == {"phugoid", "short_period", "spiral", "roll", "dutch_roll",
-                                 "rotor_speed"}
+        assert set(ma.modes) == {
+            "phugoid",
+            "short_period",
+            "spiral",
+            "roll",
+            "dutch_roll",
+            "rotor_speed",
+        }
         assert ma["phugoid"].natural_frequency < 1.0 < ma["short_period"].natural_frequency
         assert ma["roll"].eigenvalue.real < -2.0
         assert abs(ma["spiral"].eigenvalue) < 0.1

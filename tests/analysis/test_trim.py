@@ -16,8 +16,9 @@ DEG = math.pi / 180
 
 @pytest.mark.parametrize("speed", np.arange(34.0, 75.1, 4.1))
 @pytest.mark.parametrize("preset_name", ["params", "paper_params"])
-def test_level_trim_converges_across_the_envelope(speed: float, preset_name: str,
-                                                  request: pytest.FixtureRequest) -> None:
+def test_level_trim_converges_across_the_envelope(
+    speed: float, preset_name: str, request: pytest.FixtureRequest
+) -> None:
     p: AircraftParams = request.getfixturevalue(preset_name)
     tr = trim(p, speed)
     assert tr.success, tr.message

@@ -1,6 +1,6 @@
 """Benchmark of the dynamics (prints figures; not a timed test).
 
-    python tests/benchmarks/bench_dynamics.py
+python tests/benchmarks/bench_dynamics.py
 """
 
 from __future__ import annotations
@@ -9,8 +9,7 @@ import time
 
 import numpy as np
 
-from alsr_gym.dynamics import derivatives, rk4_step
-from alsr_gym.dynamics import kernel
+from alsr_gym.dynamics import derivatives, kernel, rk4_step
 from alsr_gym.params import alsr_av
 
 DEG = np.pi / 180

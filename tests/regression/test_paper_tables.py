@@ -24,13 +24,17 @@ EIG_TOL = 0.10
 def test_table1_trim(paper_params: AircraftParams, row) -> None:  # type: ignore[no-untyped-def]
     tr = trim(paper_params, row.airspeed)
     assert tr.success, tr.message
-    got = {"theta": tr.x[10] / DEG, "theta_0": tr.u[4] / DEG, "A1": tr.u[5] / DEG,
-           "B1": tr.u[6] / DEG}
-    want = {"theta": row.theta_deg, "theta_0": row.theta0_deg, "A1": row.a1_deg,
-            "B1": row.b1_deg}
+    got = {
+        "theta": tr.x[10] / DEG,
+        "theta_0": tr.u[4] / DEG,
+        "A1": tr.u[5] / DEG,
+        "B1": tr.u[6] / DEG,
+    }
+    want = {"theta": row.theta_deg, "theta_0": row.theta0_deg, "A1": row.a1_deg, "B1": row.b1_deg}
     diff = {k: got[k] - want[k] for k in got}
-    assert all(abs(d) <= ANGLE_TOL_DEG for d in diff.values()), (
-        "angles off by (deg): " + ", ".join(f"{k} {v:+.3f}" for k, v in diff.items()))
+    assert all(abs(d) <= ANGLE_TOL_DEG for d in diff.values()), "angles off by (deg): " + ", ".join(
+        f"{k} {v:+.3f}" for k, v in diff.items()
+    )
     assert tr.u[3] == pytest.approx(row.t_prop, rel=THRUST_TOL)
 
 

@@ -12,8 +12,9 @@ from alsr_gym.params import AircraftParams, MassParams, RotorParams, alsr_av, pr
 from ..conftest import table1_controls, table1_state
 
 
-@pytest.mark.parametrize(("x_shape", "u_shape"), [((12,), (7,)), ((13,), (6,)),
-                                                  ((4, 13), (3, 7)), ((2, 2, 13), (7,))])
+@pytest.mark.parametrize(
+    ("x_shape", "u_shape"), [((12,), (7,)), ((13,), (6,)), ((4, 13), (3, 7)), ((2, 2, 13), (7,))]
+)
 def test_wrong_shapes_raise(params: AircraftParams, x_shape, u_shape) -> None:  # type: ignore[no-untyped-def]
     with pytest.raises(ValueError, match="shape|rows"):
         derivatives(np.ones(x_shape), np.ones(u_shape), params)
@@ -51,13 +52,16 @@ def test_stopped_rotor_is_stalled_not_nan(params: AircraftParams, omega: float) 
     assert xd[S.OMEGA] == 0.0
 
 
-@pytest.mark.parametrize(("field", "value", "match"), [
-    ("radius", 0.0, "RotorParams.radius"),
-    ("radius", np.nan, "RotorParams.radius"),
-    ("lock_number", -1.0, "RotorParams.lock_number"),
-    ("direction", 0, "RotorParams.direction"),
-    ("shaft_tilt", 1.0, "RotorParams.shaft_tilt"),
-])
+@pytest.mark.parametrize(
+    ("field", "value", "match"),
+    [
+        ("radius", 0.0, "RotorParams.radius"),
+        ("radius", np.nan, "RotorParams.radius"),
+        ("lock_number", -1.0, "RotorParams.lock_number"),
+        ("direction", 0, "RotorParams.direction"),
+        ("shaft_tilt", 1.0, "RotorParams.shaft_tilt"),
+    ],
+)
 def test_invalid_rotor_params_name_the_field(field: str, value: float, match: str) -> None:
     with pytest.raises(ValueError, match=match):
         replace(alsr_av().rotor, **{field: value})
@@ -87,4 +91,5 @@ def test_derived_rotor_values() -> None:
     assert r.solidity == pytest.approx(2 * 0.262 / (np.pi * 1.55))
     assert r.blade_area == pytest.approx(r.solidity * r.disc_area)
     assert r.blade_flap_inertia() == pytest.approx(
-        1.225 * r.lift_slope * r.chord * r.radius**4 / r.lock_number)
+        1.225 * r.lift_slope * r.chord * r.radius**4 / r.lock_number
+    )

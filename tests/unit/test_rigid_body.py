@@ -10,6 +10,7 @@ from alsr_gym.params import AircraftParams
 
 def _dcm_nb(phi: float, th: float, psi: float) -> np.ndarray:
     """NED <- body direction cosines (independent of the kernel's own)."""
+
     def rx(a: float) -> np.ndarray:
         return np.array([[1, 0, 0], [0, np.cos(a), -np.sin(a)], [0, np.sin(a), np.cos(a)]])
 

@@ -63,7 +63,7 @@ def _random_batch(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray
     rng = np.random.default_rng(seed)
     x = np.tile(table1_state(), (n, 1))
     x[:, :6] += rng.normal(0, [8, 4, 4, 0.3, 0.3, 0.3], (n, 6))
-    x[:, S.PHI:S.PSI + 1] += rng.normal(0, 0.3, (n, 3))
+    x[:, S.PHI : S.PSI + 1] += rng.normal(0, 0.3, (n, 3))
     x[:, S.OMEGA] += rng.normal(0, 15, n)
     u = np.tile(table1_controls(), (n, 1)) + rng.normal(0, 2 * DEG, (n, 7))
     u[:, C.THRUST] = rng.uniform(0, 1200, n)
@@ -82,9 +82,10 @@ def test_batched_equals_looped(params: AircraftParams) -> None:
 def test_controls_and_wind_broadcast(params: AircraftParams) -> None:
     x, _, _ = _random_batch(5, 1)
     u = table1_controls()
-    np.testing.assert_array_equal(derivatives(x, u, params, [1.0, 2.0, 0.0]),
-                                  derivatives(x, np.tile(u, (5, 1)), params,
-                                              np.tile([1.0, 2.0, 0.0], (5, 1))))
+    np.testing.assert_array_equal(
+        derivatives(x, u, params, [1.0, 2.0, 0.0]),
+        derivatives(x, np.tile(u, (5, 1)), params, np.tile([1.0, 2.0, 0.0], (5, 1))),
+    )
 
 
 def _spec_strategy(spec, idx, lo_override=None, hi_override=None):  # type: ignore[no-untyped-def]
@@ -99,8 +100,9 @@ _STATE_BOUNDS = {S.THETA: (-85 * DEG, 85 * DEG), S.U: (-20.0, 120.0)}
 
 @settings(max_examples=300, deadline=None)
 @given(
-    xs=st.tuples(*[_spec_strategy(STATE_SPEC, i, *_STATE_BOUNDS.get(S(i), (None, None)))
-                   for i in range(13)]),
+    xs=st.tuples(
+        *[_spec_strategy(STATE_SPEC, i, *_STATE_BOUNDS.get(S(i), (None, None))) for i in range(13)]
+    ),
     us=st.tuples(*[_spec_strategy(CONTROL_SPEC, i) for i in range(7)]),
     wind=st.tuples(*[st.floats(-20, 20) for _ in range(3)]),
 )
@@ -111,9 +113,12 @@ def test_derivatives_finite_over_envelope(params: AircraftParams, xs, us, wind) 
 
 @settings(max_examples=200, deadline=None)
 @given(
-    speed=st.floats(25.0, 85.0), alpha=st.floats(-5 * DEG, 20 * DEG),
-    omega=st.floats(70.0, 130.0), th0=st.floats(2 * DEG, 12 * DEG),
-    b1=st.floats(-10 * DEG, 10 * DEG), q=st.floats(-0.5, 0.5),
+    speed=st.floats(25.0, 85.0),
+    alpha=st.floats(-5 * DEG, 20 * DEG),
+    omega=st.floats(70.0, 130.0),
+    th0=st.floats(2 * DEG, 12 * DEG),
+    b1=st.floats(-10 * DEG, 10 * DEG),
+    q=st.floats(-0.5, 0.5),
 )
 def test_inflow_converges_in_the_flight_envelope(params, speed, alpha, omega, th0, b1, q):  # type: ignore[no-untyped-def]
     x = table1_state()
