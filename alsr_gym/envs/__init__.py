@@ -1,0 +1,21 @@
+"""Gymnasium environments of the ALSR AV: Stabilize, Recovery and Landing (namespace ALSR)."""
+
+from .base import AutogyroEnv, LandingEnv, RecoveryEnv, StabilizeEnv
+from .core import REASON_TEXT, Reason
+from .evaluation import EVALUATION_LEVELS, EVALUATION_VERSION, evaluation_set
+from .tasks import TASKS
+from .vector import AutogyroVectorEnv
+
+__all__ = [
+    "EVALUATION_LEVELS",
+    "EVALUATION_VERSION",
+    "REASON_TEXT",
+    "TASKS",
+    "AutogyroEnv",
+    "AutogyroVectorEnv",
+    "LandingEnv",
+    "Reason",
+    "RecoveryEnv",
+    "StabilizeEnv",
+    "evaluation_set",
+]

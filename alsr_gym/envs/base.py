@@ -1,0 +1,254 @@
+"""The single Gymnasium env over the batched core (a batch of one)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from ..dynamics import CONTROL_NAMES
+from .batch import AutogyroBatch, make_options
+from .core import N_OBS, OBS_CLIP, REASON_TEXT, Reason
+
+OBSERVATION_DOC = """
+    Observation Space
+    -----------------
+    ``Box(-10, 10, (26,), float64)``, each entry scaled (value - center) / scale and
+    clipped to +-10; the physical values are measured through the sensors (noise and a
+    per-episode bias):
+
+    ====  ==========================  ======  =============
+    idx   quantity                    unit    center, scale
+    ====  ==========================  ======  =============
+    0     airspeed V                  m/s     50, 30
+    1     angle of attack alpha       rad     0, 0.5
+    2     sideslip beta               rad     0, 0.5
+    3-5   body rates p, q, r          rad/s   0, 1
+    6     heading psi - psi_ref       rad     0, pi
+    7     pitch theta                 rad     0, 1
+    8     bank phi                    rad     0, pi
+    9-10  north, east position        m       0, 1000
+    11    altitude h                  m       300, 300
+    12    rotor speed Omega           rad/s   100, 30
+    13-19 actuator positions          SI      the action scaling
+    20-25 task features               SI      see the task
+    ====  ==========================  ======  =============
+"""
+
+
+class AutogyroEnv(gym.Env[np.ndarray, np.ndarray]):
+    """Base class of the ALSR AV tasks; see the task classes for the docs."""
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 25}
+    task_name = "Stabilize"
+
+    def __init__(self, **kwargs: Any) -> None:
+        self.options = make_options(self.task_name, kwargs)
+        self.render_mode = self.options.render_mode
+        self._batch = AutogyroBatch(self.options, 1)
+        self.metadata = {**self.metadata, "render_fps": int(round(self.options.control_rate))}
+        k = len(self._batch.action_idx)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (k,), np.float64)
+        self.observation_space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (N_OBS,), np.float64)
+        self.control_names = tuple(CONTROL_NAMES[i] for i in self._batch.action_idx)
+        self._renderer: Any = None
+        self._ep_return = 0.0
+
+    @property
+    def batch(self) -> AutogyroBatch:
+        """The underlying batch of one (state arrays, parameters, config)."""
+        return self._batch
+
+    @property
+    def state(self) -> np.ndarray:
+        """True aircraft state x (13,), SI (a copy)."""
+        return self._batch.x[0].copy()
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        if seed is None and not hasattr(self, "_seeded"):
+            # first reset without a seed: draw one from the Gymnasium generator
+            seed = int(self.np_random.integers(0, 2**31 - 1))
+        self._seeded = True
+        self._batch.reset_env(0, seed, options)
+        self._ep_return = 0.0
+        return self._batch.obs[0].copy(), self._info(False)
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        b = self._batch
+        if b.terminated[0]:
+            raise RuntimeError("step() called after the episode terminated; call reset()")
+        a = b.check_actions(action, single=True)
+        b.step(a[None, :])
+        b.record(0)
+        reward = float(b.reward[0])
+        self._ep_return += reward
+        terminated = bool(b.terminated[0])
+        info = self._info(True)
+        if terminated:
+            info["episode_metrics"] = b.metrics(0)
+        if self.render_mode == "human":
+            self.render()
+        return b.obs[0].copy(), reward, terminated, False, info
+
+    def _info(self, stepped: bool) -> dict[str, Any]:
+        b = self._batch
+        info: dict[str, Any] = {"state": b.x[0].copy(), "turbulence": b.levels[0]}
+        if stepped:
+            info["reward_terms"] = b.term_dict(0)
+            info["reason"] = REASON_TEXT[Reason(int(b.reason[0]))]
+            info["success"] = bool(b.success[0])
+        return info
+
+    def episode_metrics(self) -> dict[str, Any]:
+        """Task metrics of the episode so far (also in ``info`` when it terminates)."""
+        return self._batch.metrics(0)
+
+    def render(self) -> np.ndarray | None:  # type: ignore[override]
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode")
+            return None
+        from .render import Renderer
+
+        if self._renderer is None:
+            self._renderer = Renderer(self.task_name)
+        frame = self._renderer.draw(self._batch, 0)
+        if self.render_mode == "human":
+            self._renderer.show(frame)
+            return None
+        return frame
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+_COMMON_ARGS = """
+    Arguments
+    ---------
+    ``gym.make(id, **options)``; every option is validated and an unknown one is an error:
+    ``preset`` ("alsr_av" physical inflow, "alsr_av_paper"), ``control_rate`` (Hz, 50),
+    ``substeps`` (RK4 steps per control step, 1), ``action_mode`` ("delta" about trim or
+    "absolute"), ``controls`` (subset of control names), ``actuators`` (True),
+    ``sensor_noise`` (scale, 1.0), ``turbulence`` ("none", "light", "moderate", "severe",
+    "random"), ``wind`` (NED m/s), ``gusts`` (True), ``randomize`` (parameters per episode),
+    ``render_mode``. ``reset(seed=..., options=...)`` accepts ``state`` (13 states),
+    ``trim_speed`` (m/s) and ``deviation`` (13), ``turbulence``, ``disturbance_seed``,
+    ``gust`` (bool) and ``wind``.
+
+    Action Space
+    ------------
+    ``Box(-1, 1, (k,))`` over the chosen controls, in the order rudder, left elevon, right
+    elevon, propeller thrust, collective, lateral cyclic, longitudinal cyclic. In "delta"
+    mode each is an increment about the trim: +-60 deg of flaps, +-T_max/2 of thrust,
+    +-10 deg of rotor controls; in "absolute" mode it spans the control's range (flaps
+    +-60 deg, thrust 0 to T_max = 1500 N, collective -2 to 16 deg, cyclics +-10 deg).
+    Commands pass first-order actuators (0.05 s, thrust 0.3 s) with rate limits (flaps
+    120 deg/s, rotor 30 deg/s, thrust 2000 N/s) and position limits.
+""" + OBSERVATION_DOC + """
+    Version History
+    ---------------
+    * v0: first release.
+"""
+
+
+class StabilizeEnv(AutogyroEnv):
+    __doc__ = """ALSR/Stabilize-v0: hold a trim point in turbulence (the SAS task).
+
+    Description
+    -----------
+    The ALSR AV in autogyro flight starts near a level trim anywhere in 34-75 m/s at 300 m,
+    slightly perturbed; a discrete 1-cosine gust hits it at 2-10 s, on top of Dryden
+    turbulence. Hold the trim airspeed, altitude, attitude and heading.
+
+    Rewards
+    -------
+    Weighted terms in ``info["reward_terms"]``: alive 0.2; speed, altitude, attitude,
+    rates, rotor_speed (each -min(e^2, 1) of the error over 5 m/s, 20 m, 5 deg, 10 deg/s,
+    10 rad/s) with weights 0.2, 0.2, 0.2, 0.1, 0.1; terminal -50 on a crash; effort
+    -0.05 sum of squared action changes.
+
+    Starting State
+    --------------
+    Trim at V ~ U(34, 75) m/s plus N(0, (1 m/s, 0.5, 0.5, 2 deg/s x3, 3 deg bank, 1 deg
+    pitch, 2 rad/s rotor)).
+
+    Episode End
+    -----------
+    Terminated on ground strike, rotor-speed loss (< 50 % nominal) or overspeed
+    (> 150 %), envelope exit (V outside 8-100 m/s, |theta| > 75 deg, |alpha| > 69 deg) or
+    divergence, with ``info["reason"]``; truncated at 1500 steps (30 s). ``success``: the
+    errors stayed within 3 m/s, 15 m, 5 deg and 10 deg of heading for the last 5 s.
+
+    Task features (obs 20-25): V - V_ref, h - h_ref, theta - theta_ref, phi, Omega - Omega_ref,
+    sink rate.
+""" + _COMMON_ARGS
+    task_name = "Stabilize"
+
+
+class RecoveryEnv(AutogyroEnv):
+    __doc__ = """ALSR/Recovery-v0: recover from an upset to steady autorotative flight.
+
+    Description
+    -----------
+    Starts at 500 m in an upset: bank 30-90 deg, pitch +-30 deg, sideslip +-15 deg, rates
+    +-30 deg/s, airspeed 30-70 m/s and the rotor at 65-85 % of its nominal speed. Return
+    to steady autorotative flight (wings level, rates under 5 deg/s, rotor speed in its
+    90-110 rad/s band, airspeed 30-78 m/s, sink under 5 m/s, held for 2 s) losing as
+    little altitude as possible.
+
+    Rewards
+    -------
+    alive 0.1; sink_rate -0.3 min(sink/20, 1); attitude 0.2; rates 0.1; rotor_band 0.3
+    (distance outside the band over 20 rad/s); speed 0.1; terminal +50 on recovery,
+    -50 on a crash; effort 0.05.
+
+    Starting State
+    --------------
+    As in the description; controls at the trim of the starting airspeed.
+
+    Episode End
+    -----------
+    Terminated when recovered (success) or on a crash, rotor-speed loss, overspeed or
+    envelope exit (``info["reason"]``); truncated at 1000 steps (20 s). Metrics: altitude
+    loss, minimum rotor speed, time to recover, control effort.
+
+    Task features: h - h_0, Omega - Omega_nom, V - 53 m/s, sink rate, phi, theta.
+""" + _COMMON_ARGS
+    task_name = "Recovery"
+
+
+class LandingEnv(AutogyroEnv):
+    __doc__ = """ALSR/Landing-v0: an autorotative approach and touchdown at a mark.
+
+    Description
+    -----------
+    Starts 400-700 m short of the mark (the origin), on a 7 deg glide path (+-10 m), in a
+    trimmed descent at 40-55 m/s. Descend and touch down at the mark with a low sink rate,
+    low ground speed and level attitude. Ground contact (wheels 0.6 m below the c.g.)
+    decides: rotor strike (|bank| > 15 deg), tail strike (pitch > 25 deg), hard landing
+    (sink > 3.5 m/s or pitch < -10 deg), or touchdown; success is a touchdown with sink
+    <= 2.5 m/s, ground speed <= 25 m/s, within 50 m of the mark and |bank| <= 10 deg.
+
+    Rewards
+    -------
+    progress 1.0 (metres closed on the mark / 10); glide_path 0.2; attitude 0.2;
+    rotor_band 0.2; sink_rate 0.2 (above 4 m/s); terminal 100 x (touchdown score, or -1 on a
+    crash or hard landing); effort 0.05.
+
+    Starting State
+    --------------
+    As in the description (no gust; turbulence and wind as configured).
+
+    Episode End
+    -----------
+    Terminated at ground contact or on a crash or envelope exit; truncated at 3000 steps
+    (60 s). Metrics: touchdown sink rate, ground speed, distance from the mark.
+
+    Task features: distance to go (north), cross-track error, height, sink rate,
+    ground speed, height above the 7 deg glide path.
+""" + _COMMON_ARGS
+    task_name = "Landing"

@@ -1,0 +1,393 @@
+"""The batched simulation state shared by the single env and the vector envs.
+
+:class:`AutogyroBatch` owns the arrays the compiled core steps, the validated options,
+one ``np.random.Generator`` per env, and the reset logic; :class:`~.base.AutogyroEnv`
+is a batch of one, :class:`~.vector.AutogyroVectorEnv` and the SB3 ``VecEnv`` are
+batches of N. Because every env of a batch is reset and stepped by the same code with
+its own generator, env i of a batch seeded ``s`` equals a single env seeded ``s + i``.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from ..dynamics import CONTROL_NAMES, CONTROL_SPEC, N_CONTROLS
+from ..dynamics import ControlIdx as C
+from ..dynamics import StateIdx as S
+from ..params import AircraftParams, preset
+from . import core
+from .core import E, M, N_OBS, N_TERMS, REASON_TEXT, Cfg, Reason, Task
+from .tasks import TASKS, TaskSpec, check_initial_state, sample_initial, trim_point
+from .turbulence import TURBULENCE_LEVELS, dryden_discrete, stationary_state
+
+_DEG = math.pi / 180.0
+PARALLEL_THRESHOLD = 128
+
+# actuator models: time constant (s), rate limit (unit/s)
+_TAU = np.array([0.05, 0.05, 0.05, 0.3, 0.05, 0.05, 0.05])
+_RATE = np.array([120 * _DEG, 120 * _DEG, 120 * _DEG, 2000.0, 30 * _DEG, 30 * _DEG, 30 * _DEG])
+# sensor noise (1 sigma) on y (13) then sink rate and ground speed, SI
+_NOISE_STD = np.array([0.3, 0.3 * _DEG, 0.3 * _DEG, 0.2 * _DEG, 0.2 * _DEG, 0.2 * _DEG,
+                       0.3 * _DEG, 0.1 * _DEG, 0.1 * _DEG, 1.5, 1.5, 0.5, 0.3, 0.2, 0.3])
+_BIAS_STD = np.array([0.3, 0.2 * _DEG, 0.2 * _DEG, 0.1 * _DEG, 0.1 * _DEG, 0.1 * _DEG,
+                      0.5 * _DEG, 0.1 * _DEG, 0.1 * _DEG, 1.0, 1.0, 0.5, 0.2, 0.1, 0.1])
+
+
+@dataclass(frozen=True)
+class EnvOptions:
+    """Every option of the ALSR envs (each a ``gym.make`` keyword).
+
+    Attributes
+    ----------
+    preset : str
+        Parameter preset (``alsr_av``: physical live inflow; ``alsr_av_paper``).
+    control_rate : float
+        Control steps per second (Hz).
+    substeps : int
+        RK4 steps per control step.
+    action_mode : {"delta", "absolute"}
+        ``delta``: actions are increments about the trim controls; ``absolute``: the
+        actions span each control's range.
+    controls : tuple of str or None
+        Names of the controls the action drives (default all seven, in
+        ``CONTROL_NAMES`` order); the others stay at trim.
+    actuators : bool
+        First-order lag, rate and position limits on every control.
+    sensor_noise : float
+        Scale on the nominal sensor noise and biases (0: perfect sensors).
+    turbulence : str
+        ``none``, ``light``, ``moderate``, ``severe`` or ``random`` (one of the first three
+        per episode).
+    wind : tuple of 3 floats
+        Steady wind, NED, m/s.
+    gusts : bool
+        One discrete 1-cosine gust per episode (Stabilize and Recovery).
+    randomize : bool
+        Randomise mass (+-5 %), c.g. (+-3 cm), inertias and rotor inertia (+-10 %) per episode.
+    """
+
+    task: str = "Stabilize"
+    preset: str = "alsr_av"
+    control_rate: float = 50.0
+    substeps: int = 1
+    action_mode: str = "delta"
+    controls: tuple[str, ...] | None = None
+    actuators: bool = True
+    sensor_noise: float = 1.0
+    turbulence: str = "light"
+    wind: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    gusts: bool = True
+    randomize: bool = False
+    render_mode: str | None = None
+    max_episode_steps: int | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.task not in TASKS:
+            raise ValueError(f"unknown task {self.task!r}; choose one of {sorted(TASKS)}")
+        preset(self.preset)  # raises on an unknown preset
+        if not (math.isfinite(self.control_rate) and 1.0 <= self.control_rate <= 1000.0):
+            raise ValueError(f"control_rate must be in [1, 1000] Hz, got {self.control_rate!r}")
+        if not isinstance(self.substeps, (int, np.integer)) or not 1 <= self.substeps <= 100:
+            raise ValueError(f"substeps must be an int in [1, 100], got {self.substeps!r}")
+        if self.action_mode not in ("delta", "absolute"):
+            raise ValueError(f"action_mode must be 'delta' or 'absolute', got {self.action_mode!r}")
+        if self.controls is not None:
+            bad = [c for c in self.controls if c not in CONTROL_NAMES]
+            if bad or not self.controls or len(set(self.controls)) != len(self.controls):
+                raise ValueError(f"controls must be distinct names from {CONTROL_NAMES}, "
+                                 f"got {self.controls!r}")
+        if not (math.isfinite(self.sensor_noise) and 0.0 <= self.sensor_noise <= 10.0):
+            raise ValueError(f"sensor_noise must be in [0, 10], got {self.sensor_noise!r}")
+        if self.turbulence not in (*TURBULENCE_LEVELS, "random"):
+            raise ValueError(f"turbulence must be one of {(*TURBULENCE_LEVELS, 'random')}, "
+                             f"got {self.turbulence!r}")
+        w = np.asarray(self.wind, dtype=float)
+        if w.shape != (3,) or not np.all(np.isfinite(w)) or np.linalg.norm(w) > 30.0:
+            raise ValueError(f"wind must be 3 finite NED components under 30 m/s, got {self.wind!r}")
+        if self.render_mode not in (None, "rgb_array", "human"):
+            raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got "
+                             f"{self.render_mode!r}")
+        if self.max_episode_steps is not None and self.max_episode_steps < 1:
+            raise ValueError("max_episode_steps must be >= 1")
+
+    @property
+    def spec(self) -> TaskSpec:
+        return TASKS[self.task]
+
+    @property
+    def dt(self) -> float:
+        return 1.0 / self.control_rate
+
+    @property
+    def control_indices(self) -> tuple[int, ...]:
+        if self.controls is None:
+            return tuple(range(N_CONTROLS))
+        return tuple(sorted(CONTROL_NAMES.index(c) for c in self.controls))
+
+
+def make_options(task: str, kwargs: Mapping[str, Any]) -> EnvOptions:
+    """Validated options from ``gym.make`` keywords; an unknown keyword is an error."""
+    allowed = {f for f in EnvOptions.__dataclass_fields__ if f != "task"}
+    unknown = sorted(set(kwargs) - allowed)
+    if unknown:
+        raise TypeError(f"unknown option(s) {unknown} for ALSR/{task}; valid options: "
+                        f"{sorted(allowed)}")
+    kw = dict(kwargs)
+    if kw.get("controls") is not None:
+        kw["controls"] = tuple(kw["controls"])
+    if "wind" in kw:
+        kw["wind"] = tuple(float(v) for v in kw["wind"])
+    return EnvOptions(task=task, **kw)
+
+
+_RESET_KEYS = {"state", "trim_speed", "deviation", "turbulence", "disturbance_seed", "gust",
+               "wind"}
+
+
+def _cfg_vector(opts: EnvOptions, params: AircraftParams) -> np.ndarray:
+    cfg = np.zeros(Cfg.SIZE)
+    spec = opts.spec
+    cfg[Cfg.DT] = opts.dt
+    cfg[Cfg.SUBSTEPS] = opts.substeps
+    cfg[Cfg.DELTA_MODE] = 1.0 if opts.action_mode == "delta" else 0.0
+    cfg[Cfg.ACTUATORS] = 1.0 if opts.actuators else 0.0
+    cfg[Cfg.NOISE] = opts.sensor_noise
+    cfg[Cfg.TASK] = spec.task
+    cfg[Cfg.OMEGA_NOM] = params.rotor.nominal_speed
+    lo = np.array([s.low for s in CONTROL_SPEC])
+    hi = np.array([s.high for s in CONTROL_SPEC])
+    hi[C.THRUST] = params.propulsion.max_thrust
+    cfg[Cfg.ACT_LO:Cfg.ACT_LO + 7] = lo
+    cfg[Cfg.ACT_HI:Cfg.ACT_HI + 7] = hi
+    cfg[Cfg.ACT_CENTER:Cfg.ACT_CENTER + 7] = 0.5 * (lo + hi)
+    if opts.action_mode == "absolute":
+        scale = 0.5 * (hi - lo)
+    else:
+        scale = np.array([60 * _DEG, 60 * _DEG, 60 * _DEG, 0.5 * params.propulsion.max_thrust,
+                          10 * _DEG, 10 * _DEG, 10 * _DEG])
+    cfg[Cfg.ACT_SCALE:Cfg.ACT_SCALE + 7] = scale
+    cfg[Cfg.TAU:Cfg.TAU + 7] = _TAU
+    cfg[Cfg.RATE:Cfg.RATE + 7] = _RATE
+    mask = np.zeros(7)
+    mask[list(opts.control_indices)] = 1.0
+    cfg[Cfg.MASK:Cfg.MASK + 7] = mask
+    cfg[Cfg.NOISE_STD:Cfg.NOISE_STD + 15] = _NOISE_STD
+    cfg[Cfg.W:Cfg.W + N_TERMS] = spec.weights
+    cfg[Cfg.OMEGA_LOW] = 0.9 * params.rotor.nominal_speed
+    cfg[Cfg.OMEGA_HIGH] = 1.1 * params.rotor.nominal_speed
+    cfg.setflags(write=False)
+    return cfg
+
+
+@functools.lru_cache(maxsize=4096)
+def _dryden_cached(level: str, altitude_10m: int, speed_1ms: int, dt: float) -> np.ndarray:
+    return dryden_discrete(level, altitude_10m * 10.0, float(speed_1ms), dt)
+
+
+def _randomized(params: AircraftParams, rng: np.random.Generator) -> AircraftParams:
+    m, r, t, pr = params.mass, params.rotor, params.tail, params.propulsion
+    k = rng.uniform(0.9, 1.1, 4)
+    dx, dz = rng.uniform(-0.03, 0.03, 2)
+    mass = replace(m, mass=m.mass * rng.uniform(0.95, 1.05), ixx=m.ixx * k[0],
+                   iyy=m.iyy * k[1], izz=m.izz * k[2])
+    # moving the c.g. by (dx, dz) moves every component by (-dx, -dz) in body axes
+    rotor = replace(r, polar_inertia=r.polar_inertia * k[3], hub_x=r.hub_x - dx,
+                    hub_z=r.hub_z - dz)
+    tail = replace(t, hs_x=t.hs_x - dx, hs_z=t.hs_z - dz, vs_x=t.vs_x - dx, vs_z=t.vs_z - dz)
+    prop = replace(pr, thrust_x=pr.thrust_x - dx, thrust_z=pr.thrust_z - dz)
+    return replace(params, mass=mass, rotor=rotor, tail=tail, propulsion=prop)
+
+
+class AutogyroBatch:
+    """N aircraft, their episode data and generators; stepped by :mod:`.core`."""
+
+    def __init__(self, opts: EnvOptions, num_envs: int = 1) -> None:
+        if num_envs < 1:
+            raise ValueError("num_envs must be >= 1")
+        self.opts = opts
+        self.n = num_envs
+        self.params = preset(opts.preset)
+        self.cfg = _cfg_vector(opts, self.params)
+        self.spec = opts.spec
+        self.max_steps = opts.max_episode_steps
+        n = num_envs
+        self.x = np.zeros((n, 13))
+        self.act = np.zeros((n, 7))
+        self.ep = np.zeros((n, E.SIZE))
+        self.mem = np.zeros((n, M.SIZE))
+        self.keys = np.zeros(n, dtype=np.uint64)
+        self.pv = np.tile(self.params.packed, (n, 1))
+        self.obs = np.zeros((n, N_OBS))
+        self.reward = np.zeros(n)
+        self.terms = np.zeros((n, N_TERMS))
+        self.terminated = np.zeros(n, dtype=np.bool_)
+        self.reason = np.zeros(n, dtype=np.int64)
+        self.success = np.zeros(n, dtype=np.bool_)
+        self.rngs = [np.random.default_rng() for _ in range(n)]
+        self.levels = ["none"] * n
+        self.action_idx = np.array(opts.control_indices)
+        self._full_action = np.zeros((n, 7))
+        self.trajectories: list[list[np.ndarray]] = [[] for _ in range(n)]
+
+    # ----------------------------------------------------------------- reset
+    def reset_env(self, i: int, seed: int | None = None,
+                  options: Mapping[str, Any] | None = None) -> None:
+        """Reset env i (its generator re-seeded when ``seed`` is given)."""
+        if seed is not None:
+            self.rngs[i] = np.random.default_rng(seed)
+        options = dict(options or {})
+        unknown = sorted(set(options) - _RESET_KEYS)
+        if unknown:
+            raise ValueError(f"unknown reset option(s) {unknown}; valid: {sorted(_RESET_KEYS)}")
+        rng = self.rngs[i]
+        spec = self.spec
+        params = _randomized(self.params, rng) if self.opts.randomize else self.params
+        self.pv[i] = params.packed
+        x0, u_trim, speed = sample_initial(spec, self.params, rng)
+        if "trim_speed" in options:
+            speed = float(options["trim_speed"])
+            if not (math.isfinite(speed) and 30.0 <= speed <= 78.0):
+                raise ValueError(f"options['trim_speed'] must be in [30, 78] m/s, got {speed!r}")
+            x0, u_trim = trim_point(self.params, speed, spec.flight_path_angle)
+            x0 = x0.copy()
+            if spec.task != Task.LANDING:
+                x0[S.ZE] = -spec.altitude
+            else:
+                x0[S.XE] = -500.0
+                x0[S.ZE] = -500.0 * math.tan(7 * _DEG)
+        if "deviation" in options:
+            dev = np.asarray(options["deviation"], dtype=float)
+            if dev.shape != (13,) or not np.all(np.isfinite(dev)):
+                raise ValueError("options['deviation'] must be 13 finite numbers")
+            x0 = x0 + dev
+        if "state" in options:
+            x0 = check_initial_state(options["state"])
+            v = float(np.linalg.norm(x0[:3]))
+            speed = v
+            _, u_trim = trim_point(self.params, float(np.clip(v, 34.0, 75.0)),
+                                   spec.flight_path_angle)
+        level = options.get("turbulence", self.opts.turbulence)
+        if level == "random":
+            level = str(rng.choice(["none", "light", "moderate"]))
+        if level not in TURBULENCE_LEVELS:
+            raise ValueError(f"options['turbulence'] must be one of {TURBULENCE_LEVELS}, "
+                             f"got {level!r}")
+        self.levels[i] = level
+        dseed = options.get("disturbance_seed")
+        drng = np.random.default_rng(dseed) if dseed is not None else rng
+        ep = self.ep[i]
+        ep[:] = 0.0
+        ep[E.U_TRIM:E.U_TRIM + 7] = u_trim
+        xref = x0.copy() if spec.task == Task.STABILIZE else x0
+        if spec.task == Task.STABILIZE:
+            xref, _ = trim_point(self.params, speed)
+            xref = xref.copy()
+            xref[S.ZE] = x0[S.ZE] if "state" in options else -spec.altitude
+            xref[S.PSI] = x0[S.PSI]
+        ep[E.X_REF:E.X_REF + 13] = xref
+        ep[E.V_REF] = speed
+        wind = np.asarray(options.get("wind", self.opts.wind), dtype=float)
+        if wind.shape != (3,) or not np.all(np.isfinite(wind)):
+            raise ValueError("options['wind'] must be 3 finite NED components")
+        ep[E.WIND_N:E.WIND_N + 3] = wind
+        gust = options.get("gust", self.opts.gusts and spec.task != Task.LANDING)
+        if gust:
+            ep[E.GUST_T0] = drng.uniform(2.0, 10.0)
+            ep[E.GUST_TAU] = drng.uniform(20.0, 100.0) / max(speed, 20.0)
+            amp = drng.uniform(2.0, 6.0)
+            az = drng.uniform(0, 2 * math.pi)
+            el = drng.uniform(-math.pi / 2, math.pi / 2)
+            ep[E.GUST_N:E.GUST_N + 3] = amp * np.array(
+                [math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
+        h0 = -x0[S.ZE]
+        coeffs = _dryden_cached(level, int(round(max(h0, 10.0) / 10.0)),
+                                int(round(max(speed, 20.0))), self.opts.dt)
+        ep[E.DRYDEN:E.DRYDEN + 21] = coeffs
+        ep[E.BIAS:E.BIAS + 15] = drng.normal(0.0, 1.0, 15) * _BIAS_STD
+        ep[E.H0] = h0
+        self.keys[i] = np.uint64(drng.integers(0, 2**63 - 1))
+        mem = self.mem[i]
+        mem[:] = 0.0
+        mem[M.MIN_OMEGA] = x0[S.OMEGA]
+        mem[M.TURB:M.TURB + 5] = stationary_state(coeffs, drng)
+        mem[M.PREV_DIST] = math.hypot(x0[S.XE] - ep[E.MARK_X], x0[S.YE] - ep[E.MARK_Y])
+        self.x[i] = x0
+        self.act[i] = u_trim
+        self.terminated[i] = False
+        self.reason[i] = Reason.NONE
+        self.success[i] = False
+        self.trajectories[i] = [x0[[S.XE, S.YE, S.ZE]].copy()]
+        core.observe_batch(np.array([i]), self.x, self.act, self.ep, self.mem, self.keys,
+                           self.cfg, self.obs)
+
+    # ------------------------------------------------------------------ step
+    def check_actions(self, actions: Any, single: bool) -> np.ndarray:
+        a = np.asarray(actions, dtype=np.float64)
+        k = len(self.action_idx)
+        want = (k,) if single else (self.n, k)
+        if a.shape != want:
+            raise ValueError(f"action must have shape {want}, got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"action must be finite, got {a}")
+        return a
+
+    def step(self, actions: np.ndarray) -> None:
+        """Advance every env one control step (actions (N, k), clipped to [-1, 1])."""
+        self._full_action[:, self.action_idx] = np.clip(actions.reshape(self.n, -1), -1.0, 1.0)
+        fn = core.step_batch_parallel if self.n >= PARALLEL_THRESHOLD else core.step_batch
+        fn(self._full_action, self.x, self.act, self.ep, self.mem, self.keys, self.pv, self.cfg,
+           self.obs, self.reward, self.terms, self.terminated, self.reason, self.success)
+
+    def truncated(self) -> np.ndarray:
+        if self.max_steps is None:
+            return np.zeros(self.n, dtype=np.bool_)
+        return (self.mem[:, M.STEP] >= self.max_steps) & ~self.terminated
+
+    # ------------------------------------------------------------------ info
+    def term_dict(self, i: int) -> dict[str, float]:
+        w = self.cfg[Cfg.W:Cfg.W + N_TERMS]
+        return {n: float(w[k] * self.terms[i, k]) for k, n in enumerate(self.spec.term_names)}
+
+    def metrics(self, i: int) -> dict[str, Any]:
+        mem, x = self.mem[i], self.x[i]
+        out: dict[str, Any] = {
+            "success": bool(self.success[i]),
+            "reason": REASON_TEXT[Reason(int(self.reason[i]))] or "time limit",
+            "episode_time": float(mem[M.TIME]),
+            "altitude_loss": float(mem[M.MAX_ALT_LOSS]),
+            "min_rotor_speed": float(mem[M.MIN_OMEGA]),
+            "control_effort": float(mem[M.EFFORT]),
+        }
+        if self.spec.task == Task.STABILIZE:
+            out["rms_error"] = float(math.sqrt(mem[M.SQ_ERR] / max(mem[M.STEP], 1.0)))
+        if self.spec.task == Task.RECOVERY:
+            out["time_to_recover"] = (float(mem[M.RECOVER_TIME]) if self.success[i]
+                                      else float("nan"))
+        if self.spec.task == Task.LANDING:
+            td = self.reason[i] >= Reason.TOUCHDOWN
+            out["touchdown_sink_rate"] = float(mem[M.TD_SINK]) if td else float("nan")
+            out["distance_from_mark"] = (float(mem[M.TD_DIST]) if td else
+                                         float(math.hypot(x[S.XE], x[S.YE])))
+            out["touchdown_ground_speed"] = float(mem[M.TD_GSPEED]) if td else float("nan")
+        return out
+
+    def record(self, i: int) -> None:
+        self.trajectories[i].append(self.x[i, [S.XE, S.YE, S.ZE]].copy())
+
+
+def sequence_of(value: Any, n: int, name: str) -> Sequence[Any]:
+    """Broadcast a per-env argument (None, a scalar or a list of n) to a list of n."""
+    if value is None or isinstance(value, (int, np.integer, dict)):
+        if isinstance(value, (int, np.integer)):
+            return [int(value) + i for i in range(n)]
+        return [value] * n
+    vals = list(value)
+    if len(vals) != n:
+        raise ValueError(f"{name} must have {n} entries, got {len(vals)}")
+    return vals

@@ -1,0 +1,89 @@
+"""Batched vector envs over the compiled core: Gymnasium ``VectorEnv`` (``gym.make_vec``).
+
+Autoreset follows Gymnasium's default ``NEXT_STEP`` mode: the step after an episode ends
+resets that env and returns its first observation with reward 0 and both flags False.
+Env i seeded through ``reset(seed=s)`` equals a single env reset with ``seed=s + i``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+
+from .base import AutogyroEnv
+from .batch import AutogyroBatch, make_options, sequence_of
+from .core import N_OBS, OBS_CLIP, REASON_TEXT, Reason
+
+
+class AutogyroVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
+    """N ALSR envs of one task stepped together (registered as each id's vector entry)."""
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(self, task: str, num_envs: int = 1, **kwargs: Any) -> None:
+        kwargs.pop("render_mode", None)
+        self.options = make_options(task, kwargs)
+        self.num_envs = int(num_envs)
+        self.batch = AutogyroBatch(self.options, self.num_envs)
+        k = len(self.batch.action_idx)
+        self.single_action_space = gym.spaces.Box(-1.0, 1.0, (k,), np.float64)
+        self.single_observation_space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (N_OBS,), np.float64)
+        self.action_space = gym.vector.utils.batch_space(self.single_action_space, self.num_envs)
+        self.observation_space = gym.vector.utils.batch_space(self.single_observation_space,
+                                                              self.num_envs)
+        self._autoreset = np.zeros(self.num_envs, dtype=np.bool_)
+        self._seed_counter: int | None = None
+
+    def reset(self, *, seed: int | list[int] | None = None,
+              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        if seed is None and self._seed_counter is None:
+            seed = int(np.random.SeedSequence().generate_state(1)[0] >> 1)
+        seeds = sequence_of(seed, self.num_envs, "seed")
+        self._seed_counter = 0
+        mask = None if options is None else options.get("reset_mask")
+        opts = None if options is None else {k: v for k, v in options.items()
+                                             if k != "reset_mask"}
+        for i in range(self.num_envs):
+            if mask is None or mask[i]:
+                self.batch.reset_env(i, seeds[i], opts)
+                self._autoreset[i] = False
+        return self.batch.obs.copy(), self._info()
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                                 dict[str, Any]]:
+        b = self.batch
+        a = b.check_actions(actions, single=False)
+        b.step(a)
+        reward = b.reward.copy()
+        terminated = b.terminated.copy()
+        truncated = b.truncated()
+        for i in np.flatnonzero(self._autoreset):
+            b.reset_env(int(i))
+            reward[i] = 0.0
+            terminated[i] = truncated[i] = False
+        self._autoreset = terminated | truncated
+        return b.obs.copy(), reward, terminated, truncated, self._info()
+
+    def _info(self) -> dict[str, Any]:
+        b = self.batch
+        return {"state": b.x.copy(), "success": b.success.copy(),
+                "reason": np.array([REASON_TEXT[Reason(int(r))] for r in b.reason])
+                if b.terminated.any() else np.full(self.num_envs, "", dtype=object)}
+
+
+def _vector_factory(task: str) -> Any:
+    def make(num_envs: int = 1, **kwargs: Any) -> AutogyroVectorEnv:
+        return AutogyroVectorEnv(task, num_envs, **kwargs)
+    make.__name__ = f"make_{task.lower()}_vector"
+    return make
+
+
+make_stabilize_vector = _vector_factory("Stabilize")
+make_recovery_vector = _vector_factory("Recovery")
+make_landing_vector = _vector_factory("Landing")
+
+__all__ = ["AutogyroEnv", "AutogyroVectorEnv", "make_landing_vector", "make_recovery_vector",
+           "make_stabilize_vector"]
