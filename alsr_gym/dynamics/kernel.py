@@ -156,8 +156,10 @@ def evaluate(
     va = vb - (c21 * wn + c22 * we + c23 * wd)
     wa = wb - (c31 * wn + c32 * we + c33 * wd)
 
-    alt = pv[P.FIELD_ELEVATION] - ze if pv[P.ISA_VARYING] > 0.5 else pv[P.FIELD_ELEVATION]
-    rho = isa_scalar(alt)[2]
+    if pv[P.ISA_VARYING] > 0.5:
+        rho = isa_scalar(pv[P.FIELD_ELEVATION] - ze)[2]
+    else:
+        rho = pv[P.RHO_FIELD]
 
     vair2 = ua * ua + va * va + wa * wa
     vair = math.sqrt(vair2)
@@ -215,7 +217,7 @@ def evaluate(
     uh = ua + q * hz
     vh = va + r * hx - p * hz
     wh = wa - q * hx
-    ci, si = math.cos(i_m), math.sin(i_m)
+    ci, si = pv[P.COS_I_M], pv[P.SIN_I_M]
     u_s = uh * ci - wh * si
     w_s = uh * si + wh * ci
     v_s = vh
@@ -401,26 +403,16 @@ def derivatives_batch_parallel(
 
 
 @nb.njit(cache=True)
-def rk4_one(
-    x: np.ndarray,
-    u: np.ndarray,
-    wind: np.ndarray,
-    pv: np.ndarray,
-    dt: float,
-    substeps: int,
-    out: np.ndarray,
-) -> None:
-    """Advance one aircraft by ``dt`` seconds with ``substeps`` classical RK4 steps.
-
-    Controls and wind are held over the step.
-    """
+def rk4_work(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, dt: float,
+             substeps: int, out: np.ndarray, work: np.ndarray) -> None:
+    """:func:`rk4_one` with caller-provided scratch ``work`` (>= 65 + N_DIAG floats)."""
     h = dt / substeps
-    k1 = np.empty(13)
-    k2 = np.empty(13)
-    k3 = np.empty(13)
-    k4 = np.empty(13)
-    tmp = np.empty(13)
-    dg = np.empty(N_DIAG)
+    k1 = work[0:13]
+    k2 = work[13:26]
+    k3 = work[26:39]
+    k4 = work[39:52]
+    tmp = work[52:65]
+    dg = work[65:65 + N_DIAG]
     for j in range(13):
         out[j] = x[j]
     for _ in range(substeps):
@@ -436,6 +428,19 @@ def rk4_one(
         evaluate(tmp, u, wind, pv, k4, dg)
         for j in range(13):
             out[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+
+
+RK4_WORK = 65 + N_DIAG
+
+
+@nb.njit(cache=True)
+def rk4_one(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, dt: float,
+            substeps: int, out: np.ndarray) -> None:
+    """Advance one aircraft by ``dt`` seconds with ``substeps`` classical RK4 steps.
+
+    Controls and wind are held over the step.
+    """
+    rk4_work(x, u, wind, pv, dt, substeps, out, np.empty(RK4_WORK))
 
 
 @nb.njit(cache=True)

@@ -49,7 +49,7 @@ class AutogyroEnv(gym.Env[np.ndarray, np.ndarray]):
         self._batch = AutogyroBatch(self.options, 1)
         self.metadata = {**self.metadata, "render_fps": int(round(self.options.control_rate))}
         k = len(self._batch.action_idx)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (k,), np.float64)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (k,), np.float32)
         self.observation_space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (N_OBS,), np.float64)
         self.control_names = tuple(CONTROL_NAMES[i] for i in self._batch.action_idx)
         self._renderer: Any = None

@@ -24,7 +24,12 @@ from ..params import AircraftParams, preset
 from . import core
 from .core import E, M, N_OBS, N_TERMS, REASON_TEXT, Cfg, Reason, Task
 from .tasks import TASKS, TaskSpec, check_initial_state, sample_initial, trim_point
-from .turbulence import TURBULENCE_LEVELS, dryden_discrete, stationary_state
+from .turbulence import (
+    TURBULENCE_LEVELS,
+    dryden_discrete,
+    stationary_factor,
+    stationary_state,
+)
 
 _DEG = math.pi / 180.0
 PARALLEL_THRESHOLD = 128
@@ -172,7 +177,7 @@ def _cfg_vector(opts: EnvOptions, params: AircraftParams) -> np.ndarray:
         scale = np.array([60 * _DEG, 60 * _DEG, 60 * _DEG, 0.5 * params.propulsion.max_thrust,
                           10 * _DEG, 10 * _DEG, 10 * _DEG])
     cfg[Cfg.ACT_SCALE:Cfg.ACT_SCALE + 7] = scale
-    cfg[Cfg.TAU:Cfg.TAU + 7] = _TAU
+    cfg[Cfg.TAU:Cfg.TAU + 7] = 1.0 - np.exp(-opts.dt / _TAU)
     cfg[Cfg.RATE:Cfg.RATE + 7] = _RATE
     mask = np.zeros(7)
     mask[list(opts.control_indices)] = 1.0
@@ -186,8 +191,11 @@ def _cfg_vector(opts: EnvOptions, params: AircraftParams) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=4096)
-def _dryden_cached(level: str, altitude_10m: int, speed_1ms: int, dt: float) -> np.ndarray:
-    return dryden_discrete(level, altitude_10m * 10.0, float(speed_1ms), dt)
+def _dryden_cached(level: str, altitude_10m: int, speed_1ms: int, dt: float
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Discrete Dryden filters at 10 m / 1 m/s resolution, with their stationary factor."""
+    coeffs = dryden_discrete(level, altitude_10m * 10.0, float(speed_1ms), dt)
+    return coeffs, stationary_factor(coeffs)
 
 
 def _randomized(params: AircraftParams, rng: np.random.Generator) -> AircraftParams:
@@ -224,6 +232,7 @@ class AutogyroBatch:
         self.keys = np.zeros(n, dtype=np.uint64)
         self.pv = np.tile(self.params.packed, (n, 1))
         self.obs = np.zeros((n, N_OBS))
+        self.scratch = np.zeros((n, core.SCRATCH))
         self.reward = np.zeros(n)
         self.terms = np.zeros((n, N_TERMS))
         self.terminated = np.zeros(n, dtype=np.bool_)
@@ -306,7 +315,7 @@ class AutogyroBatch:
             ep[E.GUST_N:E.GUST_N + 3] = amp * np.array(
                 [math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
         h0 = -x0[S.ZE]
-        coeffs = _dryden_cached(level, int(round(max(h0, 10.0) / 10.0)),
+        coeffs, factor = _dryden_cached(level, int(round(max(h0, 10.0) / 10.0)),
                                 int(round(max(speed, 20.0))), self.opts.dt)
         ep[E.DRYDEN:E.DRYDEN + 21] = coeffs
         ep[E.BIAS:E.BIAS + 15] = drng.normal(0.0, 1.0, 15) * _BIAS_STD
@@ -315,7 +324,7 @@ class AutogyroBatch:
         mem = self.mem[i]
         mem[:] = 0.0
         mem[M.MIN_OMEGA] = x0[S.OMEGA]
-        mem[M.TURB:M.TURB + 5] = stationary_state(coeffs, drng)
+        mem[M.TURB:M.TURB + 5] = stationary_state(coeffs, drng, factor)
         mem[M.PREV_DIST] = math.hypot(x0[S.XE] - ep[E.MARK_X], x0[S.YE] - ep[E.MARK_Y])
         self.x[i] = x0
         self.act[i] = u_trim
@@ -324,7 +333,7 @@ class AutogyroBatch:
         self.success[i] = False
         self.trajectories[i] = [x0[[S.XE, S.YE, S.ZE]].copy()]
         core.observe_batch(np.array([i]), self.x, self.act, self.ep, self.mem, self.keys,
-                           self.cfg, self.obs)
+                           self.cfg, self.obs, self.scratch)
 
     # ------------------------------------------------------------------ step
     def check_actions(self, actions: Any, single: bool) -> np.ndarray:
@@ -342,7 +351,8 @@ class AutogyroBatch:
         self._full_action[:, self.action_idx] = np.clip(actions.reshape(self.n, -1), -1.0, 1.0)
         fn = core.step_batch_parallel if self.n >= PARALLEL_THRESHOLD else core.step_batch
         fn(self._full_action, self.x, self.act, self.ep, self.mem, self.keys, self.pv, self.cfg,
-           self.obs, self.reward, self.terms, self.terminated, self.reason, self.success)
+           self.obs, self.reward, self.terms, self.terminated, self.reason, self.success,
+           self.scratch)
 
     def truncated(self) -> np.ndarray:
         if self.max_steps is None:

@@ -20,13 +20,15 @@ from enum import IntEnum
 import numba as nb
 import numpy as np
 
-from ..dynamics.kernel import N_DIAG, D, evaluate, rk4_one
+from ..dynamics.kernel import RK4_WORK, rk4_work
 
 N_OBS_Y = 13
 N_FEATURES = 6
 N_OBS = N_OBS_Y + 7 + N_FEATURES
 N_TERMS = 8
 OBS_CLIP = 10.0
+SCRATCH_OBS = 23
+SCRATCH = SCRATCH_OBS + RK4_WORK
 
 
 class Task(IntEnum):
@@ -122,7 +124,7 @@ class Cfg(IntEnum):
     ACT_HI = 14  # 7
     ACT_CENTER = 21  # 7 (absolute mode)
     ACT_SCALE = 28  # 7 (absolute and delta mode)
-    TAU = 35  # 7
+    TAU = 35  # 7: 1 - exp(-dt / tau) of each actuator
     RATE = 42  # 7
     MASK = 49  # 7: 1 where the action drives the control
     NOISE_STD = 56  # 15
@@ -146,14 +148,26 @@ def _mix(z: np.uint64) -> np.uint64:
 
 
 @nb.njit(cache=True)
-def gauss(key: np.uint64, step: int, channel: int) -> float:
-    """Standard normal draw number (step, channel) of the stream ``key`` (Box-Muller)."""
+def gauss_pair(key: np.uint64, step: int, channel: int) -> tuple[float, float]:
+    """Two standard normal draws, pair number (step, channel) of stream ``key``.
+
+    SplitMix64 of the counter gives two uniforms; Box-Muller turns them into two
+    independent normals.
+    """
     c = np.uint64(step) * np.uint64(64) + np.uint64(channel)
     a = _mix(key + c * np.uint64(0x9E3779B97F4A7C15))
     b = _mix(a ^ np.uint64(0xD1B54A32D192ED03))
     u1 = ((a >> np.uint64(11)) + np.uint64(1)) * (1.0 / 9007199254740993.0)
     u2 = (b >> np.uint64(11)) * (1.0 / 9007199254740992.0)
-    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
+    rad = math.sqrt(-2.0 * math.log(u1))
+    ang = 2.0 * math.pi * u2
+    return rad * math.cos(ang), rad * math.sin(ang)
+
+
+@nb.njit(cache=True)
+def gauss(key: np.uint64, step: int, channel: int) -> float:
+    """One standard normal draw (the first of :func:`gauss_pair`)."""
+    return gauss_pair(key, step, channel)[0]
 
 
 @nb.njit(cache=True)
@@ -163,10 +177,15 @@ def _wrap(a: float) -> float:
 
 @nb.njit(cache=True)
 def _ned_velocity(x: np.ndarray) -> tuple[float, float, float]:
-    sph, cph = math.sin(x[9]), math.cos(x[9])
-    sth, cth = math.sin(x[10]), math.cos(x[10])
-    sps, cps = math.sin(x[11]), math.cos(x[11])
-    u, v, w = x[0], x[1], x[2]
+    return _body_to_ned(x[9], x[10], x[11], x[0], x[1], x[2])
+
+
+@nb.njit(cache=True)
+def _body_to_ned(phi: float, theta: float, psi: float, u: float, v: float, w: float
+                 ) -> tuple[float, float, float]:
+    sph, cph = math.sin(phi), math.cos(phi)
+    sth, cth = math.sin(theta), math.cos(theta)
+    sps, cps = math.sin(psi), math.cos(psi)
     vn = cth * cps * u + (sph * sth * cps - cph * sps) * v + (cph * sth * cps + sph * sps) * w
     ve = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
     vd = -sth * u + sph * cth * v + cph * cth * w
@@ -179,10 +198,12 @@ def _turbulence_step(ep: np.ndarray, mem: np.ndarray, key: np.uint64, step: int)
     t = M.TURB
     if ep[o] == 0.0 and ep[o + 1] == 0.0:
         return
-    mem[t] = ep[o] * mem[t] + ep[o + 1] * gauss(key, step, 16)
-    for k, j in ((o + 3, t + 1), (o + 12, t + 3)):
+    g0, g1 = gauss_pair(key, step, 16)
+    g2, g3 = gauss_pair(key, step, 17)
+    g4, _ = gauss_pair(key, step, 18)
+    mem[t] = ep[o] * mem[t] + ep[o + 1] * g0
+    for k, j, e1, e2 in ((o + 3, t + 1, g1, g2), (o + 12, t + 3, g3, g4)):
         x1, x2 = mem[j], mem[j + 1]
-        e1, e2 = gauss(key, step, 17 + (j - t)), gauss(key, step, 18 + (j - t))
         mem[j] = ep[k] * x1 + ep[k + 1] * x2 + ep[k + 4] * e1
         mem[j + 1] = ep[k + 2] * x1 + ep[k + 3] * x2 + ep[k + 5] * e1 + ep[k + 6] * e2
 
@@ -204,10 +225,7 @@ def _wind(x: np.ndarray, ep: np.ndarray, mem: np.ndarray, out: np.ndarray) -> No
     vg = ep[o + 10] * mem[t + 1] + ep[o + 11] * mem[t + 2]
     wg = ep[o + 19] * mem[t + 3] + ep[o + 20] * mem[t + 4]
     if ug != 0.0 or vg != 0.0 or wg != 0.0:
-        xx = np.empty(13)
-        xx[:] = x
-        xx[0], xx[1], xx[2] = ug, vg, wg
-        vn, ve, vd = _ned_velocity(xx)
+        vn, ve, vd = _body_to_ned(x[9], x[10], x[11], ug, vg, wg)
         out[0] += vn
         out[1] += ve
         out[2] += vd
@@ -319,7 +337,7 @@ def _task_terms(task: int, x: np.ndarray, u: np.ndarray, du2: float, vair: float
 def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np.ndarray,
               mem: np.ndarray, keys: np.ndarray, pv: np.ndarray, cfg: np.ndarray,
               obs: np.ndarray, reward: np.ndarray, terms: np.ndarray, terminated: np.ndarray,
-              reason: np.ndarray, success: np.ndarray) -> None:
+              reason: np.ndarray, success: np.ndarray, scratch: np.ndarray) -> None:
     dt = cfg[Cfg.DT]
     nsub = int(cfg[Cfg.SUBSTEPS])
     delta = cfg[Cfg.DELTA_MODE] > 0.5
@@ -327,7 +345,10 @@ def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np
     step = int(mem[i, M.STEP])
     # 1. action -> commands -> actuators
     du2 = 0.0
-    u = np.empty(7)
+    work = scratch[i]
+    u = work[0:7]
+    wind = work[7:10]
+    xn = work[10:23]
     for j in range(7):
         a = action[i, j] if cfg[Cfg.MASK + j] > 0.5 else 0.0
         if delta:
@@ -339,8 +360,8 @@ def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np
         cmd = min(max(cmd, lo), hi)
         old = act[i, j]
         if cfg[Cfg.ACTUATORS] > 0.5:
-            tau = cfg[Cfg.TAU + j]
-            new = old + (1.0 - math.exp(-dt / tau)) * (cmd - old) if tau > 0 else cmd
+            # exact first-order lag over the step (cfg holds 1 - exp(-dt / tau))
+            new = old + cfg[Cfg.TAU + j] * (cmd - old)
             lim = cfg[Cfg.RATE + j] * dt
             new = min(max(new, old - lim), old + lim)
         else:
@@ -353,10 +374,8 @@ def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np
     mem[i, M.EFFORT] += du2
     # 2. wind over the step, then 3. integrate
     _turbulence_step(ep[i], mem[i], key, step)
-    wind = np.empty(3)
     _wind(x[i], ep[i], mem[i], wind)
-    xn = np.empty(13)
-    rk4_one(x[i], u, wind, pv[i], dt, nsub, xn)
+    rk4_work(x[i], u, wind, pv[i], dt, nsub, xn, work[SCRATCH_OBS:])
     mem[i, M.TIME] += dt
     mem[i, M.STEP] = step + 1
     finite = True
@@ -371,10 +390,17 @@ def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np
             terms[i, k] = 0.0
     else:
         x[i, :] = xn
-        xd = np.empty(13)
-        dg = np.empty(N_DIAG)
-        evaluate(x[i], u, wind, pv[i], xd, dg)
-        vair, alpha = dg[D.AIRSPEED], dg[D.ALPHA]
+        # air-relative speed and angle of attack after the step (wind held)
+        sph, cph = math.sin(xn[9]), math.cos(xn[9])
+        sth, cth = math.sin(xn[10]), math.cos(xn[10])
+        sps, cps = math.sin(xn[11]), math.cos(xn[11])
+        ua = xn[0] - (cth * cps * wind[0] + cth * sps * wind[1] - sth * wind[2])
+        va = xn[1] - ((sph * sth * cps - cph * sps) * wind[0]
+                      + (sph * sth * sps + cph * cps) * wind[1] + sph * cth * wind[2])
+        wa = xn[2] - ((cph * sth * cps + sph * sps) * wind[0]
+                      + (cph * sth * sps - sph * cps) * wind[1] + cph * cth * wind[2])
+        vair = math.sqrt(ua * ua + va * va + wa * wa)
+        alpha = math.atan2(wa, ua)
         why, ok = _task_terms(int(cfg[Cfg.TASK]), x[i], u, du2, vair, ep[i], mem[i], cfg,
                               terms[i])
         h = -x[i, 8]
@@ -397,19 +423,19 @@ def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np
     terminated[i] = why != Reason.NONE
     reason[i] = why
     success[i] = mem[i, M.SUCCESS] > 0.5
-    observe(i, x, act, ep, mem, keys, cfg, obs)
+    observe(i, x, act, ep, mem, keys, cfg, obs, work[SCRATCH_OBS:])
 
 
 @nb.njit(cache=True)
 def observe(i: int, x: np.ndarray, act: np.ndarray, ep: np.ndarray, mem: np.ndarray,
-            keys: np.ndarray, cfg: np.ndarray, obs: np.ndarray) -> None:
+            keys: np.ndarray, cfg: np.ndarray, obs: np.ndarray, work: np.ndarray) -> None:
     """Scaled, noisy observation of env i (see the env docstring for the layout)."""
     xi = x[i]
     key = keys[i]
     step = int(mem[i, M.STEP])
     noise = cfg[Cfg.NOISE]
     # air data from the mean wind the aircraft flies in (steady + gust + turbulence)
-    wind = np.empty(3)
+    wind = work[0:3]
     _wind(xi, ep[i], mem[i], wind)
     # body air velocity
     sph, cph = math.sin(xi[9]), math.cos(xi[9])
@@ -422,7 +448,7 @@ def observe(i: int, x: np.ndarray, act: np.ndarray, ep: np.ndarray, mem: np.ndar
            + cph * cth * wind[2])
     ua, va, wa = xi[0] - wbx, xi[1] - wby, xi[2] - wbz
     vair = math.sqrt(ua * ua + va * va + wa * wa)
-    y = np.empty(N_OBS_Y + 2)
+    y = work[3:3 + N_OBS_Y + 2]
     y[0] = vair
     y[1] = math.atan2(wa, ua)
     y[2] = math.asin(min(1.0, max(-1.0, va / vair))) if vair > 1e-9 else 0.0
@@ -434,8 +460,11 @@ def observe(i: int, x: np.ndarray, act: np.ndarray, ep: np.ndarray, mem: np.ndar
     y[13] = vd
     y[14] = math.sqrt(vn * vn + ve * ve)
     if noise > 0.0:
-        for j in range(N_OBS_Y + 2):
-            y[j] += noise * (ep[i, E.BIAS + j] + cfg[Cfg.NOISE_STD + j] * gauss(key, step, j))
+        for j in range(0, N_OBS_Y + 2, 2):
+            g0, g1 = gauss_pair(key, step, j)
+            y[j] += noise * (ep[i, E.BIAS + j] + cfg[Cfg.NOISE_STD + j] * g0)
+            if j + 1 < N_OBS_Y + 2:
+                y[j + 1] += noise * (ep[i, E.BIAS + j + 1] + cfg[Cfg.NOISE_STD + j + 1] * g1)
     o = obs[i]
     for j in range(N_OBS_Y):
         o[j] = (y[j] - _Y_CENTER[j]) / _Y_SCALE[j]
@@ -476,28 +505,29 @@ def observe(i: int, x: np.ndarray, act: np.ndarray, ep: np.ndarray, mem: np.ndar
 def step_batch(action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np.ndarray,
                mem: np.ndarray, keys: np.ndarray, pv: np.ndarray, cfg: np.ndarray,
                obs: np.ndarray, reward: np.ndarray, terms: np.ndarray, terminated: np.ndarray,
-               reason: np.ndarray, success: np.ndarray) -> None:
+               reason: np.ndarray, success: np.ndarray, scratch: np.ndarray) -> None:
     """Step every env (serial loop)."""
     for i in range(x.shape[0]):
         _step_one(i, action, x, act, ep, mem, keys, pv, cfg, obs, reward, terms, terminated,
-                  reason, success)
+                  reason, success, scratch)
 
 
 @nb.njit(cache=True, parallel=True)
 def step_batch_parallel(action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np.ndarray,
                         mem: np.ndarray, keys: np.ndarray, pv: np.ndarray, cfg: np.ndarray,
                         obs: np.ndarray, reward: np.ndarray, terms: np.ndarray,
-                        terminated: np.ndarray, reason: np.ndarray, success: np.ndarray
-                        ) -> None:
+                        terminated: np.ndarray, reason: np.ndarray, success: np.ndarray,
+                        scratch: np.ndarray) -> None:
     """Step every env (threaded loop over the same per-env step)."""
     for i in nb.prange(x.shape[0]):
         _step_one(i, action, x, act, ep, mem, keys, pv, cfg, obs, reward, terms, terminated,
-                  reason, success)
+                  reason, success, scratch)
 
 
 @nb.njit(cache=True)
 def observe_batch(idx: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np.ndarray,
-                  mem: np.ndarray, keys: np.ndarray, cfg: np.ndarray, obs: np.ndarray) -> None:
+                  mem: np.ndarray, keys: np.ndarray, cfg: np.ndarray, obs: np.ndarray,
+                  scratch: np.ndarray) -> None:
     """Observations of the envs listed in ``idx`` (after a reset)."""
     for k in range(idx.shape[0]):
-        observe(idx[k], x, act, ep, mem, keys, cfg, obs)
+        observe(idx[k], x, act, ep, mem, keys, cfg, obs, scratch[idx[k], SCRATCH_OBS:])

@@ -121,21 +121,28 @@ def dryden_discrete(level: str, altitude: float, airspeed: float, dt: float) -> 
     return out
 
 
-def stationary_state(coeffs: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """Draw the five filter states (u; v1, v2; w1, w2) from their stationary law."""
-    x = np.zeros(5)
+def stationary_factor(coeffs: np.ndarray) -> np.ndarray:
+    """A (5, 5) factor F of the filters' stationary covariance (P = F F^T)."""
+    f = np.zeros((5, 5))
     if not np.any(coeffs):
-        return x
+        return f
     phi_u, s_u = coeffs[0], coeffs[1]
-    x[0] = rng.normal() * s_u / math.sqrt(max(1e-300, 1.0 - phi_u**2))
+    f[0, 0] = s_u / math.sqrt(max(1e-300, 1.0 - phi_u**2))
     for j, k in ((1, 3), (3, 12)):
         phi = coeffs[k:k + 4].reshape(2, 2)
         l11, l21, l22 = coeffs[k + 4:k + 7]
         chol = np.array([[l11, 0.0], [l21, l22]])
         p = solve_discrete_lyapunov(phi, chol @ chol.T)
         w, v = np.linalg.eigh(0.5 * (p + p.T))
-        x[j:j + 2] = v @ (np.sqrt(np.maximum(w, 0.0)) * rng.normal(size=2))
-    return x
+        f[j:j + 2, j:j + 2] = v * np.sqrt(np.maximum(w, 0.0))
+    return f
+
+
+def stationary_state(coeffs: np.ndarray, rng: np.random.Generator,
+                     factor: np.ndarray | None = None) -> np.ndarray:
+    """Draw the five filter states (u; v1, v2; w1, w2) from their stationary law."""
+    f = stationary_factor(coeffs) if factor is None else factor
+    return np.asarray(f @ rng.normal(size=5))
 
 
 def dryden_psd(omega: np.ndarray, level: str, altitude: float, airspeed: float

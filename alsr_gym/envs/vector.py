@@ -29,7 +29,7 @@ class AutogyroVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self.num_envs = int(num_envs)
         self.batch = AutogyroBatch(self.options, self.num_envs)
         k = len(self.batch.action_idx)
-        self.single_action_space = gym.spaces.Box(-1.0, 1.0, (k,), np.float64)
+        self.single_action_space = gym.spaces.Box(-1.0, 1.0, (k,), np.float32)
         self.single_observation_space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (N_OBS,), np.float64)
         self.action_space = gym.vector.utils.batch_space(self.single_action_space, self.num_envs)
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space,
@@ -69,9 +69,10 @@ class AutogyroVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
 
     def _info(self) -> dict[str, Any]:
         b = self.batch
-        return {"state": b.x.copy(), "success": b.success.copy(),
-                "reason": np.array([REASON_TEXT[Reason(int(r))] for r in b.reason])
-                if b.terminated.any() else np.full(self.num_envs, "", dtype=object)}
+        return {"state": b.x.copy(), "success": b.success.copy(), "reason": _REASONS[b.reason]}
+
+
+_REASONS = np.array([REASON_TEXT[r] for r in Reason], dtype=object)
 
 
 def _vector_factory(task: str) -> Any:

@@ -62,9 +62,18 @@ class P(IntEnum):
     GRAVITY = 41
     CD_ON_COLLECTIVE = 42
     KAPPA_I = 43
+    RHO_FIELD = 44
+    COS_I_M = 45
+    SIN_I_M = 46
 
 
 N_PARAMS = len(P)
+
+
+def _isa_density(altitude: float) -> float:
+    from ..dynamics.atmosphere import isa_scalar
+
+    return float(isa_scalar(altitude)[2])
 
 
 def pack(params: AircraftParams) -> np.ndarray:
@@ -121,6 +130,9 @@ def pack(params: AircraftParams) -> np.ndarray:
     v[P.ISA_VARYING] = 1.0 if o.atmosphere == "isa" else 0.0
     v[P.FIELD_ELEVATION] = o.field_elevation
     v[P.GRAVITY] = params.gravity
+    v[P.RHO_FIELD] = _isa_density(o.field_elevation)
+    v[P.COS_I_M] = np.cos(r.shaft_tilt)
+    v[P.SIN_I_M] = np.sin(r.shaft_tilt)
     v[P.CD_ON_COLLECTIVE] = 1.0 if o.profile_drag == "collective" else 0.0
     v.setflags(write=False)
     return v
