@@ -403,8 +403,16 @@ def derivatives_batch_parallel(
 
 
 @nb.njit(cache=True)
-def rk4_work(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, dt: float,
-             substeps: int, out: np.ndarray, work: np.ndarray) -> None:
+def rk4_work(
+    x: np.ndarray,
+    u: np.ndarray,
+    wind: np.ndarray,
+    pv: np.ndarray,
+    dt: float,
+    substeps: int,
+    out: np.ndarray,
+    work: np.ndarray,
+) -> None:
     """:func:`rk4_one` with caller-provided scratch ``work`` (>= 65 + N_DIAG floats)."""
     h = dt / substeps
     k1 = work[0:13]
@@ -412,7 +420,7 @@ def rk4_work(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, dt:
     k3 = work[26:39]
     k4 = work[39:52]
     tmp = work[52:65]
-    dg = work[65:65 + N_DIAG]
+    dg = work[65 : 65 + N_DIAG]
     for j in range(13):
         out[j] = x[j]
     for _ in range(substeps):
@@ -434,8 +442,15 @@ RK4_WORK = 65 + N_DIAG
 
 
 @nb.njit(cache=True)
-def rk4_one(x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, dt: float,
-            substeps: int, out: np.ndarray) -> None:
+def rk4_one(
+    x: np.ndarray,
+    u: np.ndarray,
+    wind: np.ndarray,
+    pv: np.ndarray,
+    dt: float,
+    substeps: int,
+    out: np.ndarray,
+) -> None:
     """Advance one aircraft by ``dt`` seconds with ``substeps`` classical RK4 steps.
 
     Controls and wind are held over the step.

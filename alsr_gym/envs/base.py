@@ -65,8 +65,9 @@ class AutogyroEnv(gym.Env[np.ndarray, np.ndarray]):
         """True aircraft state x (13,), SI (a copy)."""
         return self._batch.x[0].copy()
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
-              ) -> tuple[np.ndarray, dict[str, Any]]:
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         if seed is None and not hasattr(self, "_seeded"):
             # first reset without a seed: draw one from the Gymnasium generator
@@ -106,7 +107,7 @@ class AutogyroEnv(gym.Env[np.ndarray, np.ndarray]):
         """Task metrics of the episode so far (also in ``info`` when it terminates)."""
         return self._batch.metrics(0)
 
-    def render(self) -> np.ndarray | None:  # type: ignore[override]
+    def render(self) -> np.ndarray | None:
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode")
             return None
@@ -126,7 +127,8 @@ class AutogyroEnv(gym.Env[np.ndarray, np.ndarray]):
             self._renderer = None
 
 
-_COMMON_ARGS = """
+_COMMON_ARGS = (
+    """
     Arguments
     ---------
     ``gym.make(id, **options)``; every option is validated and an unknown one is an error:
@@ -148,15 +150,19 @@ _COMMON_ARGS = """
     +-60 deg, thrust 0 to T_max = 1500 N, collective -2 to 16 deg, cyclics +-10 deg).
     Commands pass first-order actuators (0.05 s, thrust 0.3 s) with rate limits (flaps
     120 deg/s, rotor 30 deg/s, thrust 2000 N/s) and position limits.
-""" + OBSERVATION_DOC + """
+"""
+    + OBSERVATION_DOC
+    + """
     Version History
     ---------------
     * v0: first release.
 """
+)
 
 
 class StabilizeEnv(AutogyroEnv):
-    __doc__ = """ALSR/Stabilize-v0: hold a trim point in turbulence (the SAS task).
+    __doc__ = (
+        """ALSR/Stabilize-v0: hold a trim point in turbulence (the SAS task).
 
     Description
     -----------
@@ -185,12 +191,15 @@ class StabilizeEnv(AutogyroEnv):
 
     Task features (obs 20-25): V - V_ref, h - h_ref, theta - theta_ref, phi, Omega - Omega_ref,
     sink rate.
-""" + _COMMON_ARGS
+"""
+        + _COMMON_ARGS
+    )
     task_name = "Stabilize"
 
 
 class RecoveryEnv(AutogyroEnv):
-    __doc__ = """ALSR/Recovery-v0: recover from an upset to steady autorotative flight.
+    __doc__ = (
+        """ALSR/Recovery-v0: recover from an upset to steady autorotative flight.
 
     Description
     -----------
@@ -217,12 +226,15 @@ class RecoveryEnv(AutogyroEnv):
     loss, minimum rotor speed, time to recover, control effort.
 
     Task features: h - h_0, Omega - Omega_nom, V - 53 m/s, sink rate, phi, theta.
-""" + _COMMON_ARGS
+"""
+        + _COMMON_ARGS
+    )
     task_name = "Recovery"
 
 
 class LandingEnv(AutogyroEnv):
-    __doc__ = """ALSR/Landing-v0: an autorotative approach and touchdown at a mark.
+    __doc__ = (
+        """ALSR/Landing-v0: an autorotative approach and touchdown at a mark.
 
     Description
     -----------
@@ -250,5 +262,7 @@ class LandingEnv(AutogyroEnv):
 
     Task features: distance to go (north), cross-track error, height, sink rate,
     ground speed, height above the 7 deg glide path.
-""" + _COMMON_ARGS
+"""
+        + _COMMON_ARGS
+    )
     task_name = "Landing"

@@ -22,7 +22,7 @@ from ..dynamics import ControlIdx as C
 from ..dynamics import StateIdx as S
 from ..params import AircraftParams, preset
 from . import core
-from .core import E, M, N_OBS, N_TERMS, REASON_TEXT, Cfg, Reason, Task
+from .core import N_OBS, N_TERMS, REASON_TEXT, Cfg, E, M, Reason, Task
 from .tasks import TASKS, TaskSpec, check_initial_state, sample_initial, trim_point
 from .turbulence import (
     TURBULENCE_LEVELS,
@@ -38,10 +38,44 @@ PARALLEL_THRESHOLD = 128
 _TAU = np.array([0.05, 0.05, 0.05, 0.3, 0.05, 0.05, 0.05])
 _RATE = np.array([120 * _DEG, 120 * _DEG, 120 * _DEG, 2000.0, 30 * _DEG, 30 * _DEG, 30 * _DEG])
 # sensor noise (1 sigma) on y (13) then sink rate and ground speed, SI
-_NOISE_STD = np.array([0.3, 0.3 * _DEG, 0.3 * _DEG, 0.2 * _DEG, 0.2 * _DEG, 0.2 * _DEG,
-                       0.3 * _DEG, 0.1 * _DEG, 0.1 * _DEG, 1.5, 1.5, 0.5, 0.3, 0.2, 0.3])
-_BIAS_STD = np.array([0.3, 0.2 * _DEG, 0.2 * _DEG, 0.1 * _DEG, 0.1 * _DEG, 0.1 * _DEG,
-                      0.5 * _DEG, 0.1 * _DEG, 0.1 * _DEG, 1.0, 1.0, 0.5, 0.2, 0.1, 0.1])
+_NOISE_STD = np.array(
+    [
+        0.3,
+        0.3 * _DEG,
+        0.3 * _DEG,
+        0.2 * _DEG,
+        0.2 * _DEG,
+        0.2 * _DEG,
+        0.3 * _DEG,
+        0.1 * _DEG,
+        0.1 * _DEG,
+        1.5,
+        1.5,
+        0.5,
+        0.3,
+        0.2,
+        0.3,
+    ]
+)
+_BIAS_STD = np.array(
+    [
+        0.3,
+        0.2 * _DEG,
+        0.2 * _DEG,
+        0.1 * _DEG,
+        0.1 * _DEG,
+        0.1 * _DEG,
+        0.5 * _DEG,
+        0.1 * _DEG,
+        0.1 * _DEG,
+        1.0,
+        1.0,
+        0.5,
+        0.2,
+        0.1,
+        0.1,
+    ]
+)
 
 
 @dataclass(frozen=True)
@@ -105,19 +139,25 @@ class EnvOptions:
         if self.controls is not None:
             bad = [c for c in self.controls if c not in CONTROL_NAMES]
             if bad or not self.controls or len(set(self.controls)) != len(self.controls):
-                raise ValueError(f"controls must be distinct names from {CONTROL_NAMES}, "
-                                 f"got {self.controls!r}")
+                raise ValueError(
+                    f"controls must be distinct names from {CONTROL_NAMES}, got {self.controls!r}"
+                )
         if not (math.isfinite(self.sensor_noise) and 0.0 <= self.sensor_noise <= 10.0):
             raise ValueError(f"sensor_noise must be in [0, 10], got {self.sensor_noise!r}")
         if self.turbulence not in (*TURBULENCE_LEVELS, "random"):
-            raise ValueError(f"turbulence must be one of {(*TURBULENCE_LEVELS, 'random')}, "
-                             f"got {self.turbulence!r}")
+            raise ValueError(
+                f"turbulence must be one of {(*TURBULENCE_LEVELS, 'random')}, "
+                f"got {self.turbulence!r}"
+            )
         w = np.asarray(self.wind, dtype=float)
         if w.shape != (3,) or not np.all(np.isfinite(w)) or np.linalg.norm(w) > 30.0:
-            raise ValueError(f"wind must be 3 finite NED components under 30 m/s, got {self.wind!r}")
+            raise ValueError(
+                f"wind must be 3 finite NED components under 30 m/s, got {self.wind!r}"
+            )
         if self.render_mode not in (None, "rgb_array", "human"):
-            raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got "
-                             f"{self.render_mode!r}")
+            raise ValueError(
+                f"render_mode must be None, 'rgb_array' or 'human', got {self.render_mode!r}"
+            )
         if self.max_episode_steps is not None and self.max_episode_steps < 1:
             raise ValueError("max_episode_steps must be >= 1")
 
@@ -141,8 +181,9 @@ def make_options(task: str, kwargs: Mapping[str, Any]) -> EnvOptions:
     allowed = {f for f in EnvOptions.__dataclass_fields__ if f != "task"}
     unknown = sorted(set(kwargs) - allowed)
     if unknown:
-        raise TypeError(f"unknown option(s) {unknown} for ALSR/{task}; valid options: "
-                        f"{sorted(allowed)}")
+        raise TypeError(
+            f"unknown option(s) {unknown} for ALSR/{task}; valid options: {sorted(allowed)}"
+        )
     kw = dict(kwargs)
     if kw.get("controls") is not None:
         kw["controls"] = tuple(kw["controls"])
@@ -151,8 +192,7 @@ def make_options(task: str, kwargs: Mapping[str, Any]) -> EnvOptions:
     return EnvOptions(task=task, **kw)
 
 
-_RESET_KEYS = {"state", "trim_speed", "deviation", "turbulence", "disturbance_seed", "gust",
-               "wind"}
+_RESET_KEYS = {"state", "trim_speed", "deviation", "turbulence", "disturbance_seed", "gust", "wind"}
 
 
 def _cfg_vector(opts: EnvOptions, params: AircraftParams) -> np.ndarray:
@@ -168,22 +208,31 @@ def _cfg_vector(opts: EnvOptions, params: AircraftParams) -> np.ndarray:
     lo = np.array([s.low for s in CONTROL_SPEC])
     hi = np.array([s.high for s in CONTROL_SPEC])
     hi[C.THRUST] = params.propulsion.max_thrust
-    cfg[Cfg.ACT_LO:Cfg.ACT_LO + 7] = lo
-    cfg[Cfg.ACT_HI:Cfg.ACT_HI + 7] = hi
-    cfg[Cfg.ACT_CENTER:Cfg.ACT_CENTER + 7] = 0.5 * (lo + hi)
+    cfg[Cfg.ACT_LO : Cfg.ACT_LO + 7] = lo
+    cfg[Cfg.ACT_HI : Cfg.ACT_HI + 7] = hi
+    cfg[Cfg.ACT_CENTER : Cfg.ACT_CENTER + 7] = 0.5 * (lo + hi)
     if opts.action_mode == "absolute":
         scale = 0.5 * (hi - lo)
     else:
-        scale = np.array([60 * _DEG, 60 * _DEG, 60 * _DEG, 0.5 * params.propulsion.max_thrust,
-                          10 * _DEG, 10 * _DEG, 10 * _DEG])
-    cfg[Cfg.ACT_SCALE:Cfg.ACT_SCALE + 7] = scale
-    cfg[Cfg.TAU:Cfg.TAU + 7] = 1.0 - np.exp(-opts.dt / _TAU)
-    cfg[Cfg.RATE:Cfg.RATE + 7] = _RATE
+        scale = np.array(
+            [
+                60 * _DEG,
+                60 * _DEG,
+                60 * _DEG,
+                0.5 * params.propulsion.max_thrust,
+                10 * _DEG,
+                10 * _DEG,
+                10 * _DEG,
+            ]
+        )
+    cfg[Cfg.ACT_SCALE : Cfg.ACT_SCALE + 7] = scale
+    cfg[Cfg.TAU : Cfg.TAU + 7] = 1.0 - np.exp(-opts.dt / _TAU)
+    cfg[Cfg.RATE : Cfg.RATE + 7] = _RATE
     mask = np.zeros(7)
     mask[list(opts.control_indices)] = 1.0
-    cfg[Cfg.MASK:Cfg.MASK + 7] = mask
-    cfg[Cfg.NOISE_STD:Cfg.NOISE_STD + 15] = _NOISE_STD
-    cfg[Cfg.W:Cfg.W + N_TERMS] = spec.weights
+    cfg[Cfg.MASK : Cfg.MASK + 7] = mask
+    cfg[Cfg.NOISE_STD : Cfg.NOISE_STD + 15] = _NOISE_STD
+    cfg[Cfg.W : Cfg.W + N_TERMS] = spec.weights
     cfg[Cfg.OMEGA_LOW] = 0.9 * params.rotor.nominal_speed
     cfg[Cfg.OMEGA_HIGH] = 1.1 * params.rotor.nominal_speed
     cfg.setflags(write=False)
@@ -191,8 +240,9 @@ def _cfg_vector(opts: EnvOptions, params: AircraftParams) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=4096)
-def _dryden_cached(level: str, altitude_10m: int, speed_1ms: int, dt: float
-                   ) -> tuple[np.ndarray, np.ndarray]:
+def _dryden_cached(
+    level: str, altitude_10m: int, speed_1ms: int, dt: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Discrete Dryden filters at 10 m / 1 m/s resolution, with their stationary factor."""
     coeffs = dryden_discrete(level, altitude_10m * 10.0, float(speed_1ms), dt)
     return coeffs, stationary_factor(coeffs)
@@ -202,11 +252,15 @@ def _randomized(params: AircraftParams, rng: np.random.Generator) -> AircraftPar
     m, r, t, pr = params.mass, params.rotor, params.tail, params.propulsion
     k = rng.uniform(0.9, 1.1, 4)
     dx, dz = rng.uniform(-0.03, 0.03, 2)
-    mass = replace(m, mass=m.mass * rng.uniform(0.95, 1.05), ixx=m.ixx * k[0],
-                   iyy=m.iyy * k[1], izz=m.izz * k[2])
+    mass = replace(
+        m,
+        mass=m.mass * rng.uniform(0.95, 1.05),
+        ixx=m.ixx * k[0],
+        iyy=m.iyy * k[1],
+        izz=m.izz * k[2],
+    )
     # moving the c.g. by (dx, dz) moves every component by (-dx, -dz) in body axes
-    rotor = replace(r, polar_inertia=r.polar_inertia * k[3], hub_x=r.hub_x - dx,
-                    hub_z=r.hub_z - dz)
+    rotor = replace(r, polar_inertia=r.polar_inertia * k[3], hub_x=r.hub_x - dx, hub_z=r.hub_z - dz)
     tail = replace(t, hs_x=t.hs_x - dx, hs_z=t.hs_z - dz, vs_x=t.vs_x - dx, vs_z=t.vs_z - dz)
     prop = replace(pr, thrust_x=pr.thrust_x - dx, thrust_z=pr.thrust_z - dz)
     return replace(params, mass=mass, rotor=rotor, tail=tail, propulsion=prop)
@@ -245,8 +299,9 @@ class AutogyroBatch:
         self.trajectories: list[list[np.ndarray]] = [[] for _ in range(n)]
 
     # ----------------------------------------------------------------- reset
-    def reset_env(self, i: int, seed: int | None = None,
-                  options: Mapping[str, Any] | None = None) -> None:
+    def reset_env(
+        self, i: int, seed: int | None = None, options: Mapping[str, Any] | None = None
+    ) -> None:
         """Reset env i (its generator re-seeded when ``seed`` is given)."""
         if seed is not None:
             self.rngs[i] = np.random.default_rng(seed)
@@ -279,32 +334,34 @@ class AutogyroBatch:
             x0 = check_initial_state(options["state"])
             v = float(np.linalg.norm(x0[:3]))
             speed = v
-            _, u_trim = trim_point(self.params, float(np.clip(v, 34.0, 75.0)),
-                                   spec.flight_path_angle)
+            _, u_trim = trim_point(
+                self.params, float(np.clip(v, 34.0, 75.0)), spec.flight_path_angle
+            )
         level = options.get("turbulence", self.opts.turbulence)
         if level == "random":
             level = str(rng.choice(["none", "light", "moderate"]))
         if level not in TURBULENCE_LEVELS:
-            raise ValueError(f"options['turbulence'] must be one of {TURBULENCE_LEVELS}, "
-                             f"got {level!r}")
+            raise ValueError(
+                f"options['turbulence'] must be one of {TURBULENCE_LEVELS}, got {level!r}"
+            )
         self.levels[i] = level
         dseed = options.get("disturbance_seed")
         drng = np.random.default_rng(dseed) if dseed is not None else rng
         ep = self.ep[i]
         ep[:] = 0.0
-        ep[E.U_TRIM:E.U_TRIM + 7] = u_trim
+        ep[E.U_TRIM : E.U_TRIM + 7] = u_trim
         xref = x0.copy() if spec.task == Task.STABILIZE else x0
         if spec.task == Task.STABILIZE:
             xref, _ = trim_point(self.params, speed)
             xref = xref.copy()
             xref[S.ZE] = x0[S.ZE] if "state" in options else -spec.altitude
             xref[S.PSI] = x0[S.PSI]
-        ep[E.X_REF:E.X_REF + 13] = xref
+        ep[E.X_REF : E.X_REF + 13] = xref
         ep[E.V_REF] = speed
         wind = np.asarray(options.get("wind", self.opts.wind), dtype=float)
         if wind.shape != (3,) or not np.all(np.isfinite(wind)):
             raise ValueError("options['wind'] must be 3 finite NED components")
-        ep[E.WIND_N:E.WIND_N + 3] = wind
+        ep[E.WIND_N : E.WIND_N + 3] = wind
         gust = options.get("gust", self.opts.gusts and spec.task != Task.LANDING)
         if gust:
             ep[E.GUST_T0] = drng.uniform(2.0, 10.0)
@@ -312,19 +369,21 @@ class AutogyroBatch:
             amp = drng.uniform(2.0, 6.0)
             az = drng.uniform(0, 2 * math.pi)
             el = drng.uniform(-math.pi / 2, math.pi / 2)
-            ep[E.GUST_N:E.GUST_N + 3] = amp * np.array(
-                [math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
+            ep[E.GUST_N : E.GUST_N + 3] = amp * np.array(
+                [math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)]
+            )
         h0 = -x0[S.ZE]
-        coeffs, factor = _dryden_cached(level, int(round(max(h0, 10.0) / 10.0)),
-                                int(round(max(speed, 20.0))), self.opts.dt)
-        ep[E.DRYDEN:E.DRYDEN + 21] = coeffs
-        ep[E.BIAS:E.BIAS + 15] = drng.normal(0.0, 1.0, 15) * _BIAS_STD
+        coeffs, factor = _dryden_cached(
+            level, int(round(max(h0, 10.0) / 10.0)), int(round(max(speed, 20.0))), self.opts.dt
+        )
+        ep[E.DRYDEN : E.DRYDEN + 21] = coeffs
+        ep[E.BIAS : E.BIAS + 15] = drng.normal(0.0, 1.0, 15) * _BIAS_STD
         ep[E.H0] = h0
         self.keys[i] = np.uint64(drng.integers(0, 2**63 - 1))
         mem = self.mem[i]
         mem[:] = 0.0
         mem[M.MIN_OMEGA] = x0[S.OMEGA]
-        mem[M.TURB:M.TURB + 5] = stationary_state(coeffs, drng, factor)
+        mem[M.TURB : M.TURB + 5] = stationary_state(coeffs, drng, factor)
         mem[M.PREV_DIST] = math.hypot(x0[S.XE] - ep[E.MARK_X], x0[S.YE] - ep[E.MARK_Y])
         self.x[i] = x0
         self.act[i] = u_trim
@@ -332,8 +391,17 @@ class AutogyroBatch:
         self.reason[i] = Reason.NONE
         self.success[i] = False
         self.trajectories[i] = [x0[[S.XE, S.YE, S.ZE]].copy()]
-        core.observe_batch(np.array([i]), self.x, self.act, self.ep, self.mem, self.keys,
-                           self.cfg, self.obs, self.scratch)
+        core.observe_batch(
+            np.array([i]),
+            self.x,
+            self.act,
+            self.ep,
+            self.mem,
+            self.keys,
+            self.cfg,
+            self.obs,
+            self.scratch,
+        )
 
     # ------------------------------------------------------------------ step
     def check_actions(self, actions: Any, single: bool) -> np.ndarray:
@@ -350,9 +418,23 @@ class AutogyroBatch:
         """Advance every env one control step (actions (N, k), clipped to [-1, 1])."""
         self._full_action[:, self.action_idx] = np.clip(actions.reshape(self.n, -1), -1.0, 1.0)
         fn = core.step_batch_parallel if self.n >= PARALLEL_THRESHOLD else core.step_batch
-        fn(self._full_action, self.x, self.act, self.ep, self.mem, self.keys, self.pv, self.cfg,
-           self.obs, self.reward, self.terms, self.terminated, self.reason, self.success,
-           self.scratch)
+        fn(
+            self._full_action,
+            self.x,
+            self.act,
+            self.ep,
+            self.mem,
+            self.keys,
+            self.pv,
+            self.cfg,
+            self.obs,
+            self.reward,
+            self.terms,
+            self.terminated,
+            self.reason,
+            self.success,
+            self.scratch,
+        )
 
     def truncated(self) -> np.ndarray:
         if self.max_steps is None:
@@ -361,7 +443,7 @@ class AutogyroBatch:
 
     # ------------------------------------------------------------------ info
     def term_dict(self, i: int) -> dict[str, float]:
-        w = self.cfg[Cfg.W:Cfg.W + N_TERMS]
+        w = self.cfg[Cfg.W : Cfg.W + N_TERMS]
         return {n: float(w[k] * self.terms[i, k]) for k, n in enumerate(self.spec.term_names)}
 
     def metrics(self, i: int) -> dict[str, Any]:
@@ -377,13 +459,13 @@ class AutogyroBatch:
         if self.spec.task == Task.STABILIZE:
             out["rms_error"] = float(math.sqrt(mem[M.SQ_ERR] / max(mem[M.STEP], 1.0)))
         if self.spec.task == Task.RECOVERY:
-            out["time_to_recover"] = (float(mem[M.RECOVER_TIME]) if self.success[i]
-                                      else float("nan"))
+            out["time_to_recover"] = float(mem[M.RECOVER_TIME]) if self.success[i] else float("nan")
         if self.spec.task == Task.LANDING:
             td = self.reason[i] >= Reason.TOUCHDOWN
             out["touchdown_sink_rate"] = float(mem[M.TD_SINK]) if td else float("nan")
-            out["distance_from_mark"] = (float(mem[M.TD_DIST]) if td else
-                                         float(math.hypot(x[S.XE], x[S.YE])))
+            out["distance_from_mark"] = (
+                float(mem[M.TD_DIST]) if td else float(math.hypot(x[S.XE], x[S.YE]))
+            )
             out["touchdown_ground_speed"] = float(mem[M.TD_GSPEED]) if td else float("nan")
         return out
 

@@ -136,8 +136,9 @@ class Cfg(IntEnum):
 
 # observation scaling (center, half-range) of y
 _Y_CENTER = np.array([50.0, 0.0, 0.0, 0, 0, 0, 0, 0, 0, 0, 0, 300.0, 100.0])
-_Y_SCALE = np.array([30.0, 0.5, 0.5, 1.0, 1.0, 1.0, math.pi, 1.0, math.pi, 1000.0, 1000.0,
-                     300.0, 30.0])
+_Y_SCALE = np.array(
+    [30.0, 0.5, 0.5, 1.0, 1.0, 1.0, math.pi, 1.0, math.pi, 1000.0, 1000.0, 300.0, 30.0]
+)
 
 
 @nb.njit(cache=True)
@@ -181,8 +182,9 @@ def _ned_velocity(x: np.ndarray) -> tuple[float, float, float]:
 
 
 @nb.njit(cache=True)
-def _body_to_ned(phi: float, theta: float, psi: float, u: float, v: float, w: float
-                 ) -> tuple[float, float, float]:
+def _body_to_ned(
+    phi: float, theta: float, psi: float, u: float, v: float, w: float
+) -> tuple[float, float, float]:
     sph, cph = math.sin(phi), math.cos(phi)
     sth, cth = math.sin(theta), math.cos(theta)
     sps, cps = math.sin(psi), math.cos(psi)
@@ -237,22 +239,36 @@ def _envelope(x: np.ndarray, vair: float, alpha: float, omega_nom: float) -> int
         return Reason.ROTOR_SPEED_LOSS
     if x[12] > 1.5 * omega_nom:
         return Reason.ROTOR_OVERSPEED
-    if (vair < 8.0 or vair > 100.0 or abs(x[10]) > 1.3 or abs(alpha) > 1.2
-            or -x[8] > 3000.0 or abs(x[6]) > 8000.0 or abs(x[7]) > 8000.0):
+    if (
+        vair < 8.0
+        or vair > 100.0
+        or abs(x[10]) > 1.3
+        or abs(alpha) > 1.2
+        or -x[8] > 3000.0
+        or abs(x[6]) > 8000.0
+        or abs(x[7]) > 8000.0
+    ):
         return Reason.ENVELOPE_EXIT
     return Reason.NONE
 
 
 @nb.njit(cache=True)
-def _task_terms(task: int, x: np.ndarray, u: np.ndarray, du2: float, vair: float,
-                ep: np.ndarray, mem: np.ndarray, cfg: np.ndarray, terms: np.ndarray
-                ) -> tuple[int, bool]:
+def _task_terms(
+    task: int,
+    x: np.ndarray,
+    u: np.ndarray,
+    du2: float,
+    vair: float,
+    ep: np.ndarray,
+    mem: np.ndarray,
+    cfg: np.ndarray,
+    terms: np.ndarray,
+) -> tuple[int, bool]:
     """Reward terms (unweighted) and task termination of one env after its step."""
     for k in range(N_TERMS):
         terms[k] = 0.0
     deg = math.pi / 180.0
     h = -x[8]
-    omega_nom = cfg[Cfg.OMEGA_NOM]
     vn, ve, vd = _ned_velocity(x)
     dt = cfg[Cfg.DT]
     reason = Reason.NONE
@@ -275,22 +291,32 @@ def _task_terms(task: int, x: np.ndarray, u: np.ndarray, du2: float, vair: float
         terms[5] = -min(eom * eom, 1.0)
         sq = ev * ev + eh * eh + eth * eth + eph * eph
         mem[M.SQ_ERR] += sq
-        calm = (abs(ev) < 0.6 and abs(eh) < 0.75 and abs(eth) < 1.0 and abs(eph) < 1.0
-                and abs(eps) < 1.0)
+        calm = (
+            abs(ev) < 0.6
+            and abs(eh) < 0.75
+            and abs(eth) < 1.0
+            and abs(eph) < 1.0
+            and abs(eps) < 1.0
+        )
         mem[M.CALM_TIME] = mem[M.CALM_TIME] + dt if calm else 0.0
         success = mem[M.CALM_TIME] >= 5.0 - 1e-9
     elif task == Task.RECOVERY:
         sink = max(0.0, vd)
         terms[1] = -min(sink / 20.0, 1.0)
-        terms[2] = -min((x[9] / (30.0 * deg)) ** 2 + (_wrap(x[10] - 0.03) / (30.0 * deg)) ** 2,
-                        1.0)
+        terms[2] = -min((x[9] / (30.0 * deg)) ** 2 + (_wrap(x[10] - 0.03) / (30.0 * deg)) ** 2, 1.0)
         terms[3] = -min((x[3] ** 2 + x[4] ** 2 + x[5] ** 2) / (30.0 * deg) ** 2, 1.0)
         lo, hi = cfg[Cfg.OMEGA_LOW], cfg[Cfg.OMEGA_HIGH]
         band = max(0.0, lo - x[12], x[12] - hi) / 20.0
         terms[4] = -min(band, 1.0)
-        steady = (abs(x[9]) < 5.0 * deg and abs(x[3]) < 5.0 * deg and abs(x[4]) < 5.0 * deg
-                  and abs(x[5]) < 5.0 * deg and lo <= x[12] <= hi and 30.0 <= vair <= 78.0
-                  and abs(vd) < 5.0)
+        steady = (
+            abs(x[9]) < 5.0 * deg
+            and abs(x[3]) < 5.0 * deg
+            and abs(x[4]) < 5.0 * deg
+            and abs(x[5]) < 5.0 * deg
+            and lo <= x[12] <= hi
+            and 30.0 <= vair <= 78.0
+            and abs(vd) < 5.0
+        )
         terms[5] = -min(((vair - 53.0) / 25.0) ** 2, 1.0)
         mem[M.CALM_TIME] = mem[M.CALM_TIME] + dt if steady else 0.0
         if mem[M.CALM_TIME] >= 2.0 - 1e-9:
@@ -307,8 +333,10 @@ def _task_terms(task: int, x: np.ndarray, u: np.ndarray, du2: float, vair: float
         # glide path: 7 deg to the mark
         eh = (h - math.tan(7.0 * deg) * max(dx, 0.0) - 1.0) / 30.0
         terms[2] = -min(eh * eh, 1.0)
-        terms[3] = -min((x[9] / (15.0 * deg)) ** 2 + (x[3] ** 2 + x[4] ** 2 + x[5] ** 2)
-                        / (20.0 * deg) ** 2, 1.0)
+        terms[3] = -min(
+            (x[9] / (15.0 * deg)) ** 2 + (x[3] ** 2 + x[4] ** 2 + x[5] ** 2) / (20.0 * deg) ** 2,
+            1.0,
+        )
         lo, hi = cfg[Cfg.OMEGA_LOW], cfg[Cfg.OMEGA_HIGH]
         terms[4] = -min(max(0.0, lo - x[12], x[12] - hi) / 20.0, 1.0)
         terms[5] = -min((max(0.0, vd - 4.0) / 4.0) ** 2, 1.0)
@@ -326,18 +354,33 @@ def _task_terms(task: int, x: np.ndarray, u: np.ndarray, du2: float, vair: float
                 reason = Reason.HARD_LANDING
             else:
                 reason = Reason.TOUCHDOWN
-                ok = (vd <= 2.5 and gspeed <= 25.0 and dist <= 50.0 and abs(x[9]) <= 10 * deg)
+                ok = vd <= 2.5 and gspeed <= 25.0 and dist <= 50.0 and abs(x[9]) <= 10 * deg
                 success = ok
-                terms[6] = (1.0 if ok else 0.3) - min(vd / 3.5, 1.0) * 0.5 - min(dist / 100.0,
-                                                                                  1.0) * 0.2
+                terms[6] = (
+                    (1.0 if ok else 0.3) - min(vd / 3.5, 1.0) * 0.5 - min(dist / 100.0, 1.0) * 0.2
+                )
     return reason, success
 
 
 @nb.njit(cache=True)
-def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np.ndarray,
-              mem: np.ndarray, keys: np.ndarray, pv: np.ndarray, cfg: np.ndarray,
-              obs: np.ndarray, reward: np.ndarray, terms: np.ndarray, terminated: np.ndarray,
-              reason: np.ndarray, success: np.ndarray, scratch: np.ndarray) -> None:
+def _step_one(
+    i: int,
+    action: np.ndarray,
+    x: np.ndarray,
+    act: np.ndarray,
+    ep: np.ndarray,
+    mem: np.ndarray,
+    keys: np.ndarray,
+    pv: np.ndarray,
+    cfg: np.ndarray,
+    obs: np.ndarray,
+    reward: np.ndarray,
+    terms: np.ndarray,
+    terminated: np.ndarray,
+    reason: np.ndarray,
+    success: np.ndarray,
+    scratch: np.ndarray,
+) -> None:
     dt = cfg[Cfg.DT]
     nsub = int(cfg[Cfg.SUBSTEPS])
     delta = cfg[Cfg.DELTA_MODE] > 0.5
@@ -354,8 +397,11 @@ def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np
         if delta:
             cmd = ep[i, E.U_TRIM + j] + a * cfg[Cfg.ACT_SCALE + j]
         else:
-            cmd = (cfg[Cfg.ACT_CENTER + j] + a * cfg[Cfg.ACT_SCALE + j]
-                   if cfg[Cfg.MASK + j] > 0.5 else ep[i, E.U_TRIM + j])
+            cmd = (
+                cfg[Cfg.ACT_CENTER + j] + a * cfg[Cfg.ACT_SCALE + j]
+                if cfg[Cfg.MASK + j] > 0.5
+                else ep[i, E.U_TRIM + j]
+            )
         lo, hi = cfg[Cfg.ACT_LO + j], cfg[Cfg.ACT_HI + j]
         cmd = min(max(cmd, lo), hi)
         old = act[i, j]
@@ -382,7 +428,7 @@ def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np
     for j in range(13):
         if not math.isfinite(xn[j]):
             finite = False
-    why = Reason.NONE
+    why: int = Reason.NONE
     ok = False
     if not finite:
         why = Reason.DIVERGED
@@ -395,14 +441,19 @@ def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np
         sth, cth = math.sin(xn[10]), math.cos(xn[10])
         sps, cps = math.sin(xn[11]), math.cos(xn[11])
         ua = xn[0] - (cth * cps * wind[0] + cth * sps * wind[1] - sth * wind[2])
-        va = xn[1] - ((sph * sth * cps - cph * sps) * wind[0]
-                      + (sph * sth * sps + cph * cps) * wind[1] + sph * cth * wind[2])
-        wa = xn[2] - ((cph * sth * cps + sph * sps) * wind[0]
-                      + (cph * sth * sps - sph * cps) * wind[1] + cph * cth * wind[2])
+        va = xn[1] - (
+            (sph * sth * cps - cph * sps) * wind[0]
+            + (sph * sth * sps + cph * cps) * wind[1]
+            + sph * cth * wind[2]
+        )
+        wa = xn[2] - (
+            (cph * sth * cps + sph * sps) * wind[0]
+            + (cph * sth * sps - sph * cps) * wind[1]
+            + cph * cth * wind[2]
+        )
         vair = math.sqrt(ua * ua + va * va + wa * wa)
         alpha = math.atan2(wa, ua)
-        why, ok = _task_terms(int(cfg[Cfg.TASK]), x[i], u, du2, vair, ep[i], mem[i], cfg,
-                              terms[i])
+        why, ok = _task_terms(int(cfg[Cfg.TASK]), x[i], u, du2, vair, ep[i], mem[i], cfg, terms[i])
         h = -x[i, 8]
         mem[i, M.MIN_OMEGA] = min(mem[i, M.MIN_OMEGA], x[i, 12])
         mem[i, M.MAX_ALT_LOSS] = max(mem[i, M.MAX_ALT_LOSS], ep[i, E.H0] - h)
@@ -427,8 +478,17 @@ def _step_one(i: int, action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np
 
 
 @nb.njit(cache=True)
-def observe(i: int, x: np.ndarray, act: np.ndarray, ep: np.ndarray, mem: np.ndarray,
-            keys: np.ndarray, cfg: np.ndarray, obs: np.ndarray, work: np.ndarray) -> None:
+def observe(
+    i: int,
+    x: np.ndarray,
+    act: np.ndarray,
+    ep: np.ndarray,
+    mem: np.ndarray,
+    keys: np.ndarray,
+    cfg: np.ndarray,
+    obs: np.ndarray,
+    work: np.ndarray,
+) -> None:
     """Scaled, noisy observation of env i (see the env docstring for the layout)."""
     xi = x[i]
     key = keys[i]
@@ -442,13 +502,19 @@ def observe(i: int, x: np.ndarray, act: np.ndarray, ep: np.ndarray, mem: np.ndar
     sth, cth = math.sin(xi[10]), math.cos(xi[10])
     sps, cps = math.sin(xi[11]), math.cos(xi[11])
     wbx = cth * cps * wind[0] + cth * sps * wind[1] - sth * wind[2]
-    wby = ((sph * sth * cps - cph * sps) * wind[0] + (sph * sth * sps + cph * cps) * wind[1]
-           + sph * cth * wind[2])
-    wbz = ((cph * sth * cps + sph * sps) * wind[0] + (cph * sth * sps - sph * cps) * wind[1]
-           + cph * cth * wind[2])
+    wby = (
+        (sph * sth * cps - cph * sps) * wind[0]
+        + (sph * sth * sps + cph * cps) * wind[1]
+        + sph * cth * wind[2]
+    )
+    wbz = (
+        (cph * sth * cps + sph * sps) * wind[0]
+        + (cph * sth * sps - sph * cps) * wind[1]
+        + cph * cth * wind[2]
+    )
     ua, va, wa = xi[0] - wbx, xi[1] - wby, xi[2] - wbz
     vair = math.sqrt(ua * ua + va * va + wa * wa)
-    y = work[3:3 + N_OBS_Y + 2]
+    y = work[3 : 3 + N_OBS_Y + 2]
     y[0] = vair
     y[1] = math.atan2(wa, ua)
     y[2] = math.asin(min(1.0, max(-1.0, va / vair))) if vair > 1e-9 else 0.0
@@ -493,8 +559,9 @@ def observe(i: int, x: np.ndarray, act: np.ndarray, ep: np.ndarray, mem: np.ndar
         o[f + 2] = y[11] / 50.0
         o[f + 3] = y[13] / 5.0
         o[f + 4] = y[14] / 30.0
-        o[f + 5] = (y[11] - math.tan(7.0 * math.pi / 180.0) * max(ep[i, E.MARK_X] - y[9], 0.0)
-                    ) / 30.0
+        o[f + 5] = (
+            y[11] - math.tan(7.0 * math.pi / 180.0) * max(ep[i, E.MARK_X] - y[9], 0.0)
+        ) / 30.0
     for j in range(N_OBS):
         if not math.isfinite(o[j]):
             o[j] = 0.0
@@ -502,32 +569,97 @@ def observe(i: int, x: np.ndarray, act: np.ndarray, ep: np.ndarray, mem: np.ndar
 
 
 @nb.njit(cache=True)
-def step_batch(action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np.ndarray,
-               mem: np.ndarray, keys: np.ndarray, pv: np.ndarray, cfg: np.ndarray,
-               obs: np.ndarray, reward: np.ndarray, terms: np.ndarray, terminated: np.ndarray,
-               reason: np.ndarray, success: np.ndarray, scratch: np.ndarray) -> None:
+def step_batch(
+    action: np.ndarray,
+    x: np.ndarray,
+    act: np.ndarray,
+    ep: np.ndarray,
+    mem: np.ndarray,
+    keys: np.ndarray,
+    pv: np.ndarray,
+    cfg: np.ndarray,
+    obs: np.ndarray,
+    reward: np.ndarray,
+    terms: np.ndarray,
+    terminated: np.ndarray,
+    reason: np.ndarray,
+    success: np.ndarray,
+    scratch: np.ndarray,
+) -> None:
     """Step every env (serial loop)."""
     for i in range(x.shape[0]):
-        _step_one(i, action, x, act, ep, mem, keys, pv, cfg, obs, reward, terms, terminated,
-                  reason, success, scratch)
+        _step_one(
+            i,
+            action,
+            x,
+            act,
+            ep,
+            mem,
+            keys,
+            pv,
+            cfg,
+            obs,
+            reward,
+            terms,
+            terminated,
+            reason,
+            success,
+            scratch,
+        )
 
 
 @nb.njit(cache=True, parallel=True)
-def step_batch_parallel(action: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np.ndarray,
-                        mem: np.ndarray, keys: np.ndarray, pv: np.ndarray, cfg: np.ndarray,
-                        obs: np.ndarray, reward: np.ndarray, terms: np.ndarray,
-                        terminated: np.ndarray, reason: np.ndarray, success: np.ndarray,
-                        scratch: np.ndarray) -> None:
+def step_batch_parallel(
+    action: np.ndarray,
+    x: np.ndarray,
+    act: np.ndarray,
+    ep: np.ndarray,
+    mem: np.ndarray,
+    keys: np.ndarray,
+    pv: np.ndarray,
+    cfg: np.ndarray,
+    obs: np.ndarray,
+    reward: np.ndarray,
+    terms: np.ndarray,
+    terminated: np.ndarray,
+    reason: np.ndarray,
+    success: np.ndarray,
+    scratch: np.ndarray,
+) -> None:
     """Step every env (threaded loop over the same per-env step)."""
     for i in nb.prange(x.shape[0]):
-        _step_one(i, action, x, act, ep, mem, keys, pv, cfg, obs, reward, terms, terminated,
-                  reason, success, scratch)
+        _step_one(
+            i,
+            action,
+            x,
+            act,
+            ep,
+            mem,
+            keys,
+            pv,
+            cfg,
+            obs,
+            reward,
+            terms,
+            terminated,
+            reason,
+            success,
+            scratch,
+        )
 
 
 @nb.njit(cache=True)
-def observe_batch(idx: np.ndarray, x: np.ndarray, act: np.ndarray, ep: np.ndarray,
-                  mem: np.ndarray, keys: np.ndarray, cfg: np.ndarray, obs: np.ndarray,
-                  scratch: np.ndarray) -> None:
+def observe_batch(
+    idx: np.ndarray,
+    x: np.ndarray,
+    act: np.ndarray,
+    ep: np.ndarray,
+    mem: np.ndarray,
+    keys: np.ndarray,
+    cfg: np.ndarray,
+    obs: np.ndarray,
+    scratch: np.ndarray,
+) -> None:
     """Observations of the envs listed in ``idx`` (after a reset)."""
     for k in range(idx.shape[0]):
         observe(idx[k], x, act, ep, mem, keys, cfg, obs, scratch[idx[k], SCRATCH_OBS:])

@@ -21,8 +21,9 @@ EVALUATION_VERSION = "v0"
 EVALUATION_LEVELS = ("none", "light", "moderate", "severe")
 
 
-def evaluation_set(task: str, turbulence: str, n: int = 100,
-                   version: str = EVALUATION_VERSION) -> list[tuple[int, dict[str, Any]]]:
+def evaluation_set(
+    task: str, turbulence: str, n: int = 100, version: str = EVALUATION_VERSION
+) -> list[tuple[int, dict[str, Any]]]:
     """The first ``n`` cases (at most 1000) of a task's evaluation set at one level."""
     if task not in TASKS:
         raise ValueError(f"unknown task {task!r}; choose one of {sorted(TASKS)}")
@@ -35,8 +36,7 @@ def evaluation_set(task: str, turbulence: str, n: int = 100,
     root = zlib.crc32(f"{task}/{turbulence}/{version}".encode())
     rng = np.random.default_rng(root)
     seeds = rng.integers(0, 2**31 - 1, size=(1000, 2))
-    return [(int(s), {"turbulence": turbulence, "disturbance_seed": int(d)})
-            for s, d in seeds[:n]]
+    return [(int(s), {"turbulence": turbulence, "disturbance_seed": int(d)}) for s, d in seeds[:n]]
 
 
 def initial_states(task: str, turbulence: str, n: int = 100, **env_kwargs: Any) -> np.ndarray:

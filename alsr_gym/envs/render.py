@@ -33,8 +33,16 @@ class Renderer:
         self.xx, self.yy = xx, yy
         self._fig: Any = None
 
-    def _line(self, img: np.ndarray, x0: float, y0: float, x1: float, y1: float,
-              colour: np.ndarray, width: int = 1) -> None:
+    def _line(
+        self,
+        img: np.ndarray,
+        x0: float,
+        y0: float,
+        x1: float,
+        y1: float,
+        colour: np.ndarray,
+        width: int = 1,
+    ) -> None:
         n = int(max(abs(x1 - x0), abs(y1 - y0))) + 2
         xs = np.linspace(x0, x1, n)
         ys = np.linspace(y0, y1, n)
@@ -70,8 +78,10 @@ class Renderer:
         # rotor-speed gauge: 0 .. 150 rad/s, safe band 90-110
         gx0, gx1, gy = 20.0, 220.0, 270.0
         span = gx1 - gx0
-        img[int(gy) - 6:int(gy) + 6, int(gx0):int(gx1)] = (60, 60, 60)
-        img[int(gy) - 6:int(gy) + 6, int(gx0 + span * 90 / 150):int(gx0 + span * 110 / 150)] = _GREEN
+        img[int(gy) - 6 : int(gy) + 6, int(gx0) : int(gx1)] = (60, 60, 60)
+        img[int(gy) - 6 : int(gy) + 6, int(gx0 + span * 90 / 150) : int(gx0 + span * 110 / 150)] = (
+            _GREEN
+        )
         frac = float(np.clip(x[S.OMEGA] / 150.0, 0.0, 1.0))
         self._line(img, gx0 + span * frac, gy - 12, gx0 + span * frac, gy + 12, _WHITE, 3)
         # trajectory: plan view (north up) and side view (distance along north, height)
@@ -80,16 +90,20 @@ class Renderer:
         pts = np.vstack([traj[:, :2], mark[None, :]])
         lo, hi = pts.min(axis=0) - 20.0, pts.max(axis=0) + 20.0
         scale = 200.0 / max(float(np.max(hi - lo)), 1.0)
+
         def plan(p: np.ndarray) -> np.ndarray:
-            return np.stack([260 + (p[:, 1] - lo[1]) * scale,
-                             150 - (p[:, 0] - lo[0]) * scale * 0.65], axis=1)
+            return np.stack(
+                [260 + (p[:, 1] - lo[1]) * scale, 150 - (p[:, 0] - lo[0]) * scale * 0.65], axis=1
+            )
+
         self._polyline(img, plan(traj[:, :2]), _WHITE)
         m = plan(mark[None, :])[0]
         self._line(img, m[0] - 5, m[1] - 5, m[0] + 5, m[1] + 5, _RED, 2)
         self._line(img, m[0] - 5, m[1] + 5, m[0] + 5, m[1] - 5, _RED, 2)
         hmax = max(float(np.max(-traj[:, 2])), 10.0)
-        side = np.stack([260 + (traj[:, 0] - lo[0]) * scale, 305 - (-traj[:, 2]) / hmax * 120],
-                        axis=1)
+        side = np.stack(
+            [260 + (traj[:, 0] - lo[0]) * scale, 305 - (-traj[:, 2]) / hmax * 120], axis=1
+        )
         self._line(img, 255, 305, 475, 305, _GROUND, 2)
         self._polyline(img, side, _WHITE)
         mx = 260 + (mark[0] - lo[0]) * scale

@@ -27,16 +27,22 @@ class AutogyroSB3VecEnv(VecEnv):
         self.options = make_options(task, kwargs)
         self.batch = AutogyroBatch(self.options, num_envs)
         k = len(self.batch.action_idx)
-        super().__init__(num_envs, gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (N_OBS,), np.float64),
-                         gym.spaces.Box(-1.0, 1.0, (k,), np.float32))
+        super().__init__(
+            num_envs,
+            gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (N_OBS,), np.float64),
+            gym.spaces.Box(-1.0, 1.0, (k,), np.float32),
+        )
         self._seed = seed
         self._actions = np.zeros((num_envs, k))
         self._episode_returns = np.zeros(num_envs)
         self._episode_lengths = np.zeros(num_envs, dtype=np.int64)
 
     def reset(self) -> np.ndarray:
-        seeds = self._seeds if self._seeds and self._seeds[0] is not None else [
-            self._seed + i for i in range(self.num_envs)]
+        seeds = (
+            self._seeds
+            if self._seeds and self._seeds[0] is not None
+            else [self._seed + i for i in range(self.num_envs)]
+        )
         for i in range(self.num_envs):
             self.batch.reset_env(i, seeds[i], self._options[i] or None)
         self._reset_seeds()
@@ -65,8 +71,10 @@ class AutogyroSB3VecEnv(VecEnv):
             info["episode_metrics"] = b.metrics(int(i))
             info["reason"] = REASON_TEXT[Reason(int(b.reason[i]))] or "time limit"
             info["is_success"] = bool(b.success[i])
-            info["episode"] = {"r": float(self._episode_returns[i]),
-                               "l": int(self._episode_lengths[i])}
+            info["episode"] = {
+                "r": float(self._episode_returns[i]),
+                "l": int(self._episode_lengths[i]),
+            }
             self._episode_returns[i] = 0.0
             self._episode_lengths[i] = 0
             b.reset_env(int(i))
@@ -82,8 +90,9 @@ class AutogyroSB3VecEnv(VecEnv):
     def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
         setattr(self, attr_name, value)
 
-    def env_method(self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any
-                   ) -> list[Any]:
+    def env_method(
+        self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any
+    ) -> list[Any]:
         return [getattr(self, method_name)(*args, **kwargs) for _ in self._indices(indices)]
 
     def env_is_wrapped(self, wrapper_class: Any, indices: Any = None) -> list[bool]:

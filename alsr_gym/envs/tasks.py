@@ -38,27 +38,49 @@ class TaskSpec:
 
 TASKS: dict[str, TaskSpec] = {
     "Stabilize": TaskSpec(
-        Task.STABILIZE, "Stabilize",
+        Task.STABILIZE,
+        "Stabilize",
         ("alive", "speed", "altitude", "attitude", "rates", "rotor_speed", "terminal", "effort"),
-        (0.2, 0.2, 0.2, 0.2, 0.1, 0.1, 50.0, 0.05), 1500, 300.0, (34.0, 75.0)),
+        (0.2, 0.2, 0.2, 0.2, 0.1, 0.1, 50.0, 0.05),
+        1500,
+        300.0,
+        (34.0, 75.0),
+    ),
     "Recovery": TaskSpec(
-        Task.RECOVERY, "Recovery",
+        Task.RECOVERY,
+        "Recovery",
         ("alive", "sink_rate", "attitude", "rates", "rotor_band", "speed", "terminal", "effort"),
-        (0.1, 0.3, 0.2, 0.1, 0.3, 0.1, 50.0, 0.05), 1000, 500.0, (30.0, 70.0)),
+        (0.1, 0.3, 0.2, 0.1, 0.3, 0.1, 50.0, 0.05),
+        1000,
+        500.0,
+        (30.0, 70.0),
+    ),
     "Landing": TaskSpec(
-        Task.LANDING, "Landing",
-        ("alive", "progress", "glide_path", "attitude", "rotor_band", "sink_rate", "terminal",
-         "effort"),
-        (0.0, 1.0, 0.2, 0.2, 0.2, 0.2, 100.0, 0.05), 3000, 0.0, (40.0, 55.0),
-        flight_path_angle=-7.0 * _DEG),
+        Task.LANDING,
+        "Landing",
+        (
+            "alive",
+            "progress",
+            "glide_path",
+            "attitude",
+            "rotor_band",
+            "sink_rate",
+            "terminal",
+            "effort",
+        ),
+        (0.0, 1.0, 0.2, 0.2, 0.2, 0.2, 100.0, 0.05),
+        3000,
+        0.0,
+        (40.0, 55.0),
+        flight_path_angle=-7.0 * _DEG,
+    ),
 }
 
 GLIDE_PATH = 7.0 * _DEG
 
 
 @functools.lru_cache(maxsize=16)
-def trim_table(params: AircraftParams, gamma: float) -> tuple[np.ndarray, np.ndarray,
-                                                               np.ndarray]:
+def trim_table(params: AircraftParams, gamma: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Trims at every 1 m/s from 30 to 78 m/s: (speeds, x (K, 13), u (K, 7)).
 
     Raises RuntimeError if a trim fails (a preset that cannot fly its envelope).
@@ -77,8 +99,9 @@ def trim_table(params: AircraftParams, gamma: float) -> tuple[np.ndarray, np.nda
     return speeds, np.array(xs), np.array(us)
 
 
-def trim_point(params: AircraftParams, speed: float, gamma: float = 0.0
-               ) -> tuple[np.ndarray, np.ndarray]:
+def trim_point(
+    params: AircraftParams, speed: float, gamma: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
     """Trim state and controls at ``speed`` (m/s), interpolated in the 1 m/s table."""
     speeds, xs, us = trim_table(params, gamma)
     s = float(np.clip(speed, speeds[0], speeds[-1]))
@@ -87,8 +110,9 @@ def trim_point(params: AircraftParams, speed: float, gamma: float = 0.0
     return (1 - f) * xs[k] + f * xs[k + 1], (1 - f) * us[k] + f * us[k + 1]
 
 
-def sample_initial(spec: TaskSpec, params: AircraftParams, rng: np.random.Generator
-                   ) -> tuple[np.ndarray, np.ndarray, float]:
+def sample_initial(
+    spec: TaskSpec, params: AircraftParams, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray, float]:
     """(x0, u_trim, trim speed) of a new episode, drawn from ``rng``."""
     lo, hi = spec.speed_range
     speed = float(rng.uniform(lo, hi))
@@ -97,7 +121,8 @@ def sample_initial(spec: TaskSpec, params: AircraftParams, rng: np.random.Genera
         x = x.copy()
         x[S.ZE] = -spec.altitude
         dev = rng.normal(0.0, 1.0, 13) * np.array(
-            [1.0, 0.5, 0.5, 2 * _DEG, 2 * _DEG, 2 * _DEG, 0, 0, 0, 3 * _DEG, 1 * _DEG, 0, 2.0])
+            [1.0, 0.5, 0.5, 2 * _DEG, 2 * _DEG, 2 * _DEG, 0, 0, 0, 3 * _DEG, 1 * _DEG, 0, 2.0]
+        )
         return x + dev, u, speed
     if spec.task == Task.RECOVERY:
         x, u = trim_point(params, float(np.clip(speed, 34.0, 75.0)))
@@ -139,5 +164,13 @@ def check_initial_state(x: np.ndarray) -> np.ndarray:
     return x
 
 
-__all__ = ["GLIDE_PATH", "TASKS", "TaskSpec", "check_initial_state", "sample_initial",
-           "trim_point", "trim_table", "C"]
+__all__ = [
+    "GLIDE_PATH",
+    "TASKS",
+    "C",
+    "TaskSpec",
+    "check_initial_state",
+    "sample_initial",
+    "trim_point",
+    "trim_table",
+]

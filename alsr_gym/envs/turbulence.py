@@ -12,8 +12,9 @@ shaping filters
     H_u(s) = sigma_u sqrt(2 L_u / (pi V)) / (1 + L_u s / V)
     H_v(s) = sigma_v sqrt(L_v / (pi V)) (1 + sqrt(3) L_v s / V) / (1 + L_v s / V)^2
 
-driven by white noise of unit one-sided PSD, discretised exactly (Van Loan) at the env
-step, with the state started from its stationary distribution. Low-altitude model
+driven by white noise of unit one-sided PSD in the same convention (sigma^2 = int_0^inf
+Phi dw, so the noise's autocorrelation is pi delta(tau)), discretised exactly (Van Loan)
+at the env step, with the state started from its stationary distribution. Low-altitude model
 (h < 1000 ft): L_w = h, L_u = L_v = h / (0.177 + 0.000823 h)^1.2 (ft), sigma_w = 0.1 W_20,
 sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4, with W_20 = 15, 30, 45 kt for light,
 moderate and severe turbulence. Above 1000 ft this model keeps its 1000 ft values
@@ -59,14 +60,20 @@ def dryden_parameters(level: str, altitude: float) -> tuple[np.ndarray, np.ndarr
     return np.array([suv, suv, sw]), np.array([luv, luv, lw]) * _FT
 
 
-def _filters(sigma: np.ndarray, length: np.ndarray, airspeed: float
-             ) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+def _filters(
+    sigma: np.ndarray, length: np.ndarray, airspeed: float
+) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Continuous (A, B, C) of the three shaping filters."""
     out = []
     v = airspeed
     lu = length[0]
-    out.append((np.array([[-v / lu]]), np.array([[sigma[0] * math.sqrt(2 * lu / (math.pi * v))
-                                                  * v / lu]]), np.array([[1.0]])))
+    out.append(
+        (
+            np.array([[-v / lu]]),
+            np.array([[sigma[0] * math.sqrt(2 * lu / (math.pi * v)) * v / lu]]),
+            np.array([[1.0]]),
+        )
+    )
     for j in (1, 2):
         lj = length[j]
         tau = lj / v
@@ -82,13 +89,13 @@ def _filters(sigma: np.ndarray, length: np.ndarray, airspeed: float
 def discretise(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact discrete (Phi, Q_d) of dx = A x dt + B dW for white noise of unit PSD.
 
-    Unit one-sided PSD white noise has two-sided intensity 1/2, so Q_d =
-    1/2 int_0^dt e^{A t} B B^T e^{A^T t} dt (Van Loan's method).
+    Unit one-sided PSD per rad/s (variance = int_0^inf PSD dw) means an autocorrelation
+    pi delta(tau), so Q_d = pi int_0^dt e^{A t} B B^T e^{A^T t} dt (Van Loan's method).
     """
     n = a.shape[0]
     m = np.zeros((2 * n, 2 * n))
     m[:n, :n] = -a
-    m[:n, n:] = 0.5 * b @ b.T
+    m[:n, n:] = math.pi * b @ b.T
     m[n:, n:] = a.T
     e = expm(m * dt)
     phi = e[n:, n:].T
@@ -115,9 +122,9 @@ def dryden_discrete(level: str, altitude: float, airspeed: float, dt: float) -> 
         a, b, c = f[j]
         phi, q = discretise(a, b, dt)
         chol = np.linalg.cholesky(q + 1e-300 * np.eye(2))
-        out[k:k + 4] = phi.ravel()
-        out[k + 4:k + 7] = [chol[0, 0], chol[1, 0], chol[1, 1]]
-        out[k + 7:k + 9] = c.ravel()
+        out[k : k + 4] = phi.ravel()
+        out[k + 4 : k + 7] = [chol[0, 0], chol[1, 0], chol[1, 1]]
+        out[k + 7 : k + 9] = c.ravel()
     return out
 
 
@@ -129,31 +136,30 @@ def stationary_factor(coeffs: np.ndarray) -> np.ndarray:
     phi_u, s_u = coeffs[0], coeffs[1]
     f[0, 0] = s_u / math.sqrt(max(1e-300, 1.0 - phi_u**2))
     for j, k in ((1, 3), (3, 12)):
-        phi = coeffs[k:k + 4].reshape(2, 2)
-        l11, l21, l22 = coeffs[k + 4:k + 7]
+        phi = coeffs[k : k + 4].reshape(2, 2)
+        l11, l21, l22 = coeffs[k + 4 : k + 7]
         chol = np.array([[l11, 0.0], [l21, l22]])
         p = solve_discrete_lyapunov(phi, chol @ chol.T)
         w, v = np.linalg.eigh(0.5 * (p + p.T))
-        f[j:j + 2, j:j + 2] = v * np.sqrt(np.maximum(w, 0.0))
+        f[j : j + 2, j : j + 2] = v * np.sqrt(np.maximum(w, 0.0))
     return f
 
 
-def stationary_state(coeffs: np.ndarray, rng: np.random.Generator,
-                     factor: np.ndarray | None = None) -> np.ndarray:
+def stationary_state(
+    coeffs: np.ndarray, rng: np.random.Generator, factor: np.ndarray | None = None
+) -> np.ndarray:
     """Draw the five filter states (u; v1, v2; w1, w2) from their stationary law."""
     f = stationary_factor(coeffs) if factor is None else factor
     return np.asarray(f @ rng.normal(size=5))
 
 
-def dryden_psd(omega: np.ndarray, level: str, altitude: float, airspeed: float
-               ) -> np.ndarray:
+def dryden_psd(omega: np.ndarray, level: str, altitude: float, airspeed: float) -> np.ndarray:
     """One-sided Dryden PSDs (3, len(omega)) of u, v, w, (m/s)^2 / (rad/s)."""
     sigma, length = dryden_parameters(level, altitude)
     out = np.empty((3, omega.size))
     x = length[0] * omega / airspeed
-    out[0] = sigma[0]**2 * 2 * length[0] / (math.pi * airspeed) / (1 + x**2)
+    out[0] = sigma[0] ** 2 * 2 * length[0] / (math.pi * airspeed) / (1 + x**2)
     for j in (1, 2):
         x = length[j] * omega / airspeed
-        out[j] = (sigma[j]**2 * length[j] / (math.pi * airspeed) * (1 + 3 * x**2)
-                  / (1 + x**2)**2)
+        out[j] = sigma[j] ** 2 * length[j] / (math.pi * airspeed) * (1 + 3 * x**2) / (1 + x**2) ** 2
     return out

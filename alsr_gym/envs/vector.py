@@ -32,28 +32,30 @@ class AutogyroVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         self.single_action_space = gym.spaces.Box(-1.0, 1.0, (k,), np.float32)
         self.single_observation_space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (N_OBS,), np.float64)
         self.action_space = gym.vector.utils.batch_space(self.single_action_space, self.num_envs)
-        self.observation_space = gym.vector.utils.batch_space(self.single_observation_space,
-                                                              self.num_envs)
+        self.observation_space = gym.vector.utils.batch_space(
+            self.single_observation_space, self.num_envs
+        )
         self._autoreset = np.zeros(self.num_envs, dtype=np.bool_)
         self._seed_counter: int | None = None
 
-    def reset(self, *, seed: int | list[int] | None = None,
-              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+    def reset(
+        self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         if seed is None and self._seed_counter is None:
             seed = int(np.random.SeedSequence().generate_state(1)[0] >> 1)
         seeds = sequence_of(seed, self.num_envs, "seed")
         self._seed_counter = 0
         mask = None if options is None else options.get("reset_mask")
-        opts = None if options is None else {k: v for k, v in options.items()
-                                             if k != "reset_mask"}
+        opts = None if options is None else {k: v for k, v in options.items() if k != "reset_mask"}
         for i in range(self.num_envs):
             if mask is None or mask[i]:
                 self.batch.reset_env(i, seeds[i], opts)
                 self._autoreset[i] = False
         return self.batch.obs.copy(), self._info()
 
-    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                                                 dict[str, Any]]:
+    def step(
+        self, actions: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         b = self.batch
         a = b.check_actions(actions, single=False)
         b.step(a)
@@ -78,6 +80,7 @@ _REASONS = np.array([REASON_TEXT[r] for r in Reason], dtype=object)
 def _vector_factory(task: str) -> Any:
     def make(num_envs: int = 1, **kwargs: Any) -> AutogyroVectorEnv:
         return AutogyroVectorEnv(task, num_envs, **kwargs)
+
     make.__name__ = f"make_{task.lower()}_vector"
     return make
 
@@ -86,5 +89,10 @@ make_stabilize_vector = _vector_factory("Stabilize")
 make_recovery_vector = _vector_factory("Recovery")
 make_landing_vector = _vector_factory("Landing")
 
-__all__ = ["AutogyroEnv", "AutogyroVectorEnv", "make_landing_vector", "make_recovery_vector",
-           "make_stabilize_vector"]
+__all__ = [
+    "AutogyroEnv",
+    "AutogyroVectorEnv",
+    "make_landing_vector",
+    "make_recovery_vector",
+    "make_stabilize_vector",
+]

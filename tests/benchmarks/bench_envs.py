@@ -1,6 +1,6 @@
 """Benchmark of the envs (prints figures; not a timed test).
 
-    python tests/benchmarks/bench_envs.py
+python tests/benchmarks/bench_envs.py
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import time
 import gymnasium as gym
 import numpy as np
 
-import alsr_gym  # noqa: F401  (registers the ids)
+import alsr_gym
 
 
 def single(env_id: str, steps: int = 30000) -> float:
