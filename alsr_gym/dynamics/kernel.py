@@ -97,9 +97,12 @@ def _surface_xz(
     if v2 < 1e-12:
         return 0.0, 0.0
     vv = math.sqrt(v2)
-    ae = math.atan2(wt, ut) + alpha_add
-    sa = math.sin(ae)
-    cl = slope * sa * math.cos(ae)
+    # angle ae = atan2(wt, ut) + alpha_add, by the angle-sum formulas (no atan2)
+    s0, c0 = wt / vv, ut / vv
+    sd, cd_ = math.sin(alpha_add), math.cos(alpha_add)
+    sa = s0 * cd_ + c0 * sd
+    ca = c0 * cd_ - s0 * sd
+    cl = slope * sa * ca
     cd = cd0 + _FLAT_PLATE_CD * sa * sa
     qs = 0.5 * rho * v2 * area
     # lift normal to the local velocity, drag along the air's motion
@@ -114,6 +117,20 @@ def evaluate(
     pv: np.ndarray,
     xdot: np.ndarray,
     diag: np.ndarray,
+) -> None:
+    """State derivatives of one aircraft (see :func:`evaluate_core`)."""
+    evaluate_core(x, u, wind, pv, xdot, diag, True)
+
+
+@nb.njit(cache=True)
+def evaluate_core(
+    x: np.ndarray,
+    u: np.ndarray,
+    wind: np.ndarray,
+    pv: np.ndarray,
+    xdot: np.ndarray,
+    diag: np.ndarray,
+    air_data: bool,
 ) -> None:
     """State derivatives of one aircraft.
 
@@ -131,6 +148,8 @@ def evaluate(
         Output: dx/dt.
     diag : ndarray, shape (N_DIAG,)
         Output: diagnostics indexed by :class:`D`.
+    air_data : bool
+        Also write the airspeed, alpha and beta diagnostics (skipped inside RK4).
     """
     ub, vb, wb = x[0], x[1], x[2]
     p, q, r = x[3], x[4], x[5]
@@ -222,7 +241,11 @@ def evaluate(
     w_s = uh * si + wh * ci
     v_s = vh
     u_plane = math.sqrt(u_s * u_s + v_s * v_s)
-    beta_h = math.atan2(v_s, u_s) if u_plane > 1e-9 else 0.0
+    # hub sideslip beta_h = atan2(v_s, u_s), kept as its cosine and sine
+    if u_plane > 1e-9:
+        cbh, sbh = u_s / u_plane, v_s / u_plane
+    else:
+        cbh, sbh = 1.0, 0.0
     omdot = 0.0
     for k in range(N_DIAG):
         diag[k] = 0.0
@@ -266,7 +289,6 @@ def evaluate(
         dd = a1s + i_m
         sd, cd = math.sin(dd), math.cos(dd)
         sb, cb = math.sin(b1s), math.cos(b1s)
-        cbh, sbh = math.cos(beta_h), math.sin(beta_h)
         # rotor force in body axes, paper Eq. (1) with H's z part and cos b1s kept
         rfx = -thrust * sd * cb - hforce * cd * cbh
         rfy = thrust * sb - hforce * sbh
@@ -341,8 +363,9 @@ def evaluate(
 
     diag[D.RHO] = rho
     diag[D.AIRSPEED] = vair
-    diag[D.ALPHA] = math.atan2(wa, ua)
-    diag[D.BETA] = math.asin(min(1.0, max(-1.0, va / vair))) if vair > 1e-9 else 0.0
+    if air_data:
+        diag[D.ALPHA] = math.atan2(wa, ua)
+        diag[D.BETA] = math.asin(min(1.0, max(-1.0, va / vair))) if vair > 1e-9 else 0.0
     diag[D.FX] = fx
     diag[D.FY] = fy
     diag[D.FZ] = fz
@@ -424,16 +447,16 @@ def rk4_work(
     for j in range(13):
         out[j] = x[j]
     for _ in range(substeps):
-        evaluate(out, u, wind, pv, k1, dg)
+        evaluate_core(out, u, wind, pv, k1, dg, False)
         for j in range(13):
             tmp[j] = out[j] + 0.5 * h * k1[j]
-        evaluate(tmp, u, wind, pv, k2, dg)
+        evaluate_core(tmp, u, wind, pv, k2, dg, False)
         for j in range(13):
             tmp[j] = out[j] + 0.5 * h * k2[j]
-        evaluate(tmp, u, wind, pv, k3, dg)
+        evaluate_core(tmp, u, wind, pv, k3, dg, False)
         for j in range(13):
             tmp[j] = out[j] + h * k3[j]
-        evaluate(tmp, u, wind, pv, k4, dg)
+        evaluate_core(tmp, u, wind, pv, k4, dg, False)
         for j in range(13):
             out[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
 

@@ -27,7 +27,8 @@ N_FEATURES = 6
 N_OBS = N_OBS_Y + 7 + N_FEATURES
 N_TERMS = 8
 OBS_CLIP = 10.0
-SCRATCH_OBS = 23
+SCRATCH_TRIG = 23  # sin/cos of phi, theta, psi of the current state (kept up to date)
+SCRATCH_OBS = 29
 SCRATCH = SCRATCH_OBS + RK4_WORK
 
 
@@ -182,6 +183,33 @@ def _ned_velocity(x: np.ndarray) -> tuple[float, float, float]:
 
 
 @nb.njit(cache=True)
+def _set_trig(x: np.ndarray, t: np.ndarray) -> None:
+    t[0], t[1] = math.sin(x[9]), math.cos(x[9])
+    t[2], t[3] = math.sin(x[10]), math.cos(x[10])
+    t[4], t[5] = math.sin(x[11]), math.cos(x[11])
+
+
+@nb.njit(cache=True)
+def _b2n(t: np.ndarray, u: float, v: float, w: float) -> tuple[float, float, float]:
+    """Body -> NED with precomputed sin/cos (see :func:`_set_trig`)."""
+    sph, cph, sth, cth, sps, cps = t[0], t[1], t[2], t[3], t[4], t[5]
+    vn = cth * cps * u + (sph * sth * cps - cph * sps) * v + (cph * sth * cps + sph * sps) * w
+    ve = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
+    vd = -sth * u + sph * cth * v + cph * cth * w
+    return vn, ve, vd
+
+
+@nb.njit(cache=True)
+def _n2b(t: np.ndarray, n: float, e: float, d: float) -> tuple[float, float, float]:
+    """NED -> body with precomputed sin/cos."""
+    sph, cph, sth, cth, sps, cps = t[0], t[1], t[2], t[3], t[4], t[5]
+    bx = cth * cps * n + cth * sps * e - sth * d
+    by = (sph * sth * cps - cph * sps) * n + (sph * sth * sps + cph * cps) * e + sph * cth * d
+    bz = (cph * sth * cps + sph * sps) * n + (cph * sth * sps - sph * cps) * e + cph * cth * d
+    return bx, by, bz
+
+
+@nb.njit(cache=True)
 def _body_to_ned(
     phi: float, theta: float, psi: float, u: float, v: float, w: float
 ) -> tuple[float, float, float]:
@@ -211,7 +239,8 @@ def _turbulence_step(ep: np.ndarray, mem: np.ndarray, key: np.uint64, step: int)
 
 
 @nb.njit(cache=True)
-def _wind(x: np.ndarray, ep: np.ndarray, mem: np.ndarray, out: np.ndarray) -> None:
+def _wind(x: np.ndarray, ep: np.ndarray, mem: np.ndarray, out: np.ndarray, trig: np.ndarray
+          ) -> None:
     """NED wind: steady + 1-cosine gust + Dryden (body axes rotated to NED)."""
     out[0], out[1], out[2] = ep[E.WIND_N], ep[E.WIND_E], ep[E.WIND_D]
     tau = ep[E.GUST_TAU]
@@ -227,7 +256,7 @@ def _wind(x: np.ndarray, ep: np.ndarray, mem: np.ndarray, out: np.ndarray) -> No
     vg = ep[o + 10] * mem[t + 1] + ep[o + 11] * mem[t + 2]
     wg = ep[o + 19] * mem[t + 3] + ep[o + 20] * mem[t + 4]
     if ug != 0.0 or vg != 0.0 or wg != 0.0:
-        vn, ve, vd = _body_to_ned(x[9], x[10], x[11], ug, vg, wg)
+        vn, ve, vd = _b2n(trig, ug, vg, wg)
         out[0] += vn
         out[1] += ve
         out[2] += vd
@@ -263,13 +292,14 @@ def _task_terms(
     mem: np.ndarray,
     cfg: np.ndarray,
     terms: np.ndarray,
+    trig: np.ndarray,
 ) -> tuple[int, bool]:
     """Reward terms (unweighted) and task termination of one env after its step."""
     for k in range(N_TERMS):
         terms[k] = 0.0
     deg = math.pi / 180.0
     h = -x[8]
-    vn, ve, vd = _ned_velocity(x)
+    vn, ve, vd = _b2n(trig, x[0], x[1], x[2])
     dt = cfg[Cfg.DT]
     reason = Reason.NONE
     success = False
@@ -392,6 +422,7 @@ def _step_one(
     u = work[0:7]
     wind = work[7:10]
     xn = work[10:23]
+    trig = work[SCRATCH_TRIG : SCRATCH_TRIG + 6]
     for j in range(7):
         a = action[i, j] if cfg[Cfg.MASK + j] > 0.5 else 0.0
         if delta:
@@ -420,7 +451,7 @@ def _step_one(
     mem[i, M.EFFORT] += du2
     # 2. wind over the step, then 3. integrate
     _turbulence_step(ep[i], mem[i], key, step)
-    _wind(x[i], ep[i], mem[i], wind)
+    _wind(x[i], ep[i], mem[i], wind, trig)
     rk4_work(x[i], u, wind, pv[i], dt, nsub, xn, work[SCRATCH_OBS:])
     mem[i, M.TIME] += dt
     mem[i, M.STEP] = step + 1
@@ -437,23 +468,14 @@ def _step_one(
     else:
         x[i, :] = xn
         # air-relative speed and angle of attack after the step (wind held)
-        sph, cph = math.sin(xn[9]), math.cos(xn[9])
-        sth, cth = math.sin(xn[10]), math.cos(xn[10])
-        sps, cps = math.sin(xn[11]), math.cos(xn[11])
-        ua = xn[0] - (cth * cps * wind[0] + cth * sps * wind[1] - sth * wind[2])
-        va = xn[1] - (
-            (sph * sth * cps - cph * sps) * wind[0]
-            + (sph * sth * sps + cph * cps) * wind[1]
-            + sph * cth * wind[2]
-        )
-        wa = xn[2] - (
-            (cph * sth * cps + sph * sps) * wind[0]
-            + (cph * sth * sps - sph * cps) * wind[1]
-            + cph * cth * wind[2]
-        )
+        _set_trig(xn, trig)
+        wbx, wby, wbz = _n2b(trig, wind[0], wind[1], wind[2])
+        ua, va, wa = xn[0] - wbx, xn[1] - wby, xn[2] - wbz
         vair = math.sqrt(ua * ua + va * va + wa * wa)
         alpha = math.atan2(wa, ua)
-        why, ok = _task_terms(int(cfg[Cfg.TASK]), x[i], u, du2, vair, ep[i], mem[i], cfg, terms[i])
+        why, ok = _task_terms(
+            int(cfg[Cfg.TASK]), x[i], u, du2, vair, ep[i], mem[i], cfg, terms[i], trig
+        )
         h = -x[i, 8]
         mem[i, M.MIN_OMEGA] = min(mem[i, M.MIN_OMEGA], x[i, 12])
         mem[i, M.MAX_ALT_LOSS] = max(mem[i, M.MAX_ALT_LOSS], ep[i, E.H0] - h)
@@ -474,7 +496,7 @@ def _step_one(
     terminated[i] = why != Reason.NONE
     reason[i] = why
     success[i] = mem[i, M.SUCCESS] > 0.5
-    observe(i, x, act, ep, mem, keys, cfg, obs, work[SCRATCH_OBS:])
+    observe(i, x, act, ep, mem, keys, cfg, obs, trig, work[SCRATCH_OBS:])
 
 
 @nb.njit(cache=True)
@@ -487,31 +509,21 @@ def observe(
     keys: np.ndarray,
     cfg: np.ndarray,
     obs: np.ndarray,
+    trig: np.ndarray,
     work: np.ndarray,
 ) -> None:
-    """Scaled, noisy observation of env i (see the env docstring for the layout)."""
+    """Scaled, noisy observation of env i (see the env docstring for the layout).
+
+    ``trig`` holds the sines and cosines of env i's Euler angles (:func:`_set_trig`).
+    """
     xi = x[i]
     key = keys[i]
     step = int(mem[i, M.STEP])
     noise = cfg[Cfg.NOISE]
-    # air data from the mean wind the aircraft flies in (steady + gust + turbulence)
+    # air data from the wind the aircraft flies in (steady + gust + turbulence)
     wind = work[0:3]
-    _wind(xi, ep[i], mem[i], wind)
-    # body air velocity
-    sph, cph = math.sin(xi[9]), math.cos(xi[9])
-    sth, cth = math.sin(xi[10]), math.cos(xi[10])
-    sps, cps = math.sin(xi[11]), math.cos(xi[11])
-    wbx = cth * cps * wind[0] + cth * sps * wind[1] - sth * wind[2]
-    wby = (
-        (sph * sth * cps - cph * sps) * wind[0]
-        + (sph * sth * sps + cph * cps) * wind[1]
-        + sph * cth * wind[2]
-    )
-    wbz = (
-        (cph * sth * cps + sph * sps) * wind[0]
-        + (cph * sth * sps - sph * cps) * wind[1]
-        + cph * cth * wind[2]
-    )
+    _wind(xi, ep[i], mem[i], wind, trig)
+    wbx, wby, wbz = _n2b(trig, wind[0], wind[1], wind[2])
     ua, va, wa = xi[0] - wbx, xi[1] - wby, xi[2] - wbz
     vair = math.sqrt(ua * ua + va * va + wa * wa)
     y = work[3 : 3 + N_OBS_Y + 2]
@@ -522,7 +534,7 @@ def observe(
     y[6] = _wrap(xi[11] - ep[i, E.X_REF + 11])
     y[7], y[8] = xi[10], xi[9]
     y[9], y[10], y[11], y[12] = xi[6], xi[7], -xi[8], xi[12]
-    vn, ve, vd = _ned_velocity(xi)
+    vn, ve, vd = _b2n(trig, xi[0], xi[1], xi[2])
     y[13] = vd
     y[14] = math.sqrt(vn * vn + ve * ve)
     if noise > 0.0:
@@ -662,4 +674,7 @@ def observe_batch(
 ) -> None:
     """Observations of the envs listed in ``idx`` (after a reset)."""
     for k in range(idx.shape[0]):
-        observe(idx[k], x, act, ep, mem, keys, cfg, obs, scratch[idx[k], SCRATCH_OBS:])
+        i = idx[k]
+        trig = scratch[i, SCRATCH_TRIG : SCRATCH_TRIG + 6]
+        _set_trig(x[i], trig)
+        observe(i, x, act, ep, mem, keys, cfg, obs, trig, scratch[i, SCRATCH_OBS:])

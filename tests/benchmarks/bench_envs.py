@@ -21,12 +21,15 @@ def single(env_id: str, steps: int = 30000) -> float:
         _, _, te, tr, _ = env.step(zero)
         if te or tr:
             env.reset()
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        _, _, te, tr, _ = env.step(zero)
-        if te or tr:
-            env.reset()
-    return steps / (time.perf_counter() - t0)
+    best = 0.0
+    for _ in range(3):  # best of three: this machine is a shared VM
+        t0 = time.perf_counter()
+        for _ in range(steps // 3):
+            _, _, te, tr, _ = env.step(zero)
+            if te or tr:
+                env.reset()
+        best = max(best, (steps // 3) / (time.perf_counter() - t0))
+    return best
 
 
 def vector(env_id: str, n: int, steps: int) -> float:
@@ -35,10 +38,48 @@ def vector(env_id: str, n: int, steps: int) -> float:
     a = np.zeros(env.action_space.shape, dtype=np.float32)
     for _ in range(5):
         env.step(a)
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        env.step(a)
-    return n * steps / (time.perf_counter() - t0)
+    best = 0.0
+    for _ in range(3):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            env.step(a)
+        best = max(best, n * steps / (time.perf_counter() - t0))
+    return best
+
+
+def breakdown(n: int = 4096) -> None:
+    """Where the time of one vector step goes (serial core, per env-step)."""
+    from alsr_gym.dynamics import kernel
+    from alsr_gym.envs import core
+
+    def run(**kw):  # type: ignore[no-untyped-def]
+        env = gym.make_vec("ALSR/Stabilize-v0", num_envs=n, **kw)
+        env.reset(seed=0)
+        b = env.batch
+        a = np.zeros((n, 7))
+        args = (a, b.x, b.act, b.ep, b.mem, b.keys, b.pv, b.cfg, b.obs, b.reward, b.terms,
+                b.terminated, b.reason, b.success, b.scratch)
+        core.step_batch(*args)
+        best = np.inf
+        for _ in range(5):
+            t0 = time.perf_counter()
+            core.step_batch(*args)
+            best = min(best, time.perf_counter() - t0)
+        return best / n * 1e9, b
+
+    full, b = run()
+    quiet, _ = run(sensor_noise=0.0, turbulence="none")
+    x, u, w, out = b.x.copy(), b.act.copy(), np.zeros((n, 3)), np.empty_like(b.x)
+    kernel.rk4_batch(x, u, w, b.pv[0], 0.02, 1, out)
+    best = np.inf
+    for _ in range(5):
+        t0 = time.perf_counter()
+        kernel.rk4_batch(x, u, w, b.pv[0], 0.02, 1, out)
+        best = min(best, time.perf_counter() - t0)
+    rk4 = best / n * 1e9
+    print(f"per env-step, one core: RK4 (4 model evaluations) {rk4:.0f} ns; + actuators, "
+          f"task, observation {quiet - rk4:.0f} ns; + light turbulence and sensor noise "
+          f"{full - quiet:.0f} ns; total {full:.0f} ns")
 
 
 def main() -> None:
@@ -49,6 +90,7 @@ def main() -> None:
     for env_id in alsr_gym.ENV_IDS:
         for n, steps in ((64, 2000), (1024, 300), (4096, 100)):
             print(f"  {env_id:20s} N = {n:5d} {vector(env_id, n, steps):12,.0f}")
+    breakdown()
 
 
 if __name__ == "__main__":
