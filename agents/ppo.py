@@ -54,7 +54,7 @@ class PPOPolicy:
         self.residual_scale = residual_scale
         self.base: Any = None
         if residual_scale is not None:
-            from baselines.lqr import LQRController
+            from baselines.controller import LQRController
 
             self.base = LQRController.for_task(task or "Stabilize")
             self.name = "residual PPO"

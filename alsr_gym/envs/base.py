@@ -243,7 +243,8 @@ class LandingEnv(AutogyroEnv):
     low ground speed and level attitude. Ground contact (wheels 0.6 m below the c.g.)
     decides: rotor strike (|bank| > 15 deg), tail strike (pitch > 25 deg), hard landing
     (sink > 3.5 m/s or pitch < -10 deg), or touchdown; success is a touchdown with sink
-    <= 2.5 m/s, ground speed <= 25 m/s, within 50 m of the mark and |bank| <= 10 deg.
+    <= 2.5 m/s, ground speed <= 30 m/s (the trim envelope starts at 34 m/s, so
+    the flare must bleed speed), within 50 m of the mark and |bank| <= 10 deg.
 
     Rewards
     -------

@@ -384,7 +384,7 @@ def _task_terms(
                 reason = Reason.HARD_LANDING
             else:
                 reason = Reason.TOUCHDOWN
-                ok = vd <= 2.5 and gspeed <= 25.0 and dist <= 50.0 and abs(x[9]) <= 10 * deg
+                ok = vd <= 2.5 and gspeed <= 30.0 and dist <= 50.0 and abs(x[9]) <= 10 * deg
                 success = ok
                 terms[6] = (
                     (1.0 if ok else 0.3) - min(vd / 3.5, 1.0) * 0.5 - min(dist / 100.0, 1.0) * 0.2

@@ -1,0 +1,237 @@
+"""The LQR SAS as a controller with SB3's policy interface, with task guidance and an
+optional extended Kalman filter on the nonlinear model.
+
+Guidance (classical, on top of the SAS, giving the references it tracks):
+
+- Stabilize: the episode's trim (airspeed, altitude, heading) read from the task features.
+- Recovery: wings level and the scheduled trim at the current airspeed (clamped to
+  38-70 m/s), no altitude or heading hold, rotor speed back to nominal; while the rotor is
+  below 90 % the collective is biased down to spin it up (rotor-speed protection).
+- Landing: track a 7 deg glide path aimed :data:`AIM_SHORT` before the mark at
+  :data:`APPROACH_SPEED` and the runway centre line; below :data:`FLARE_HEIGHT` the height
+  reference decays exponentially (sink rate proportional to height, time constant
+  :data:`FLARE_TAU`), the pitch reference rises by :data:`FLARE_PITCH` and the speed
+  reference falls to :data:`FLARE_SPEED`.
+
+The state comes from the true state (``estimator="none"``, via ``update_info``) or from
+a filterpy ``ExtendedKalmanFilter`` whose prediction integrates the nonlinear model with
+the measured actuator positions and whose Jacobians come from the scheduled linear models.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from alsr_gym.dynamics import StateIdx as S
+from alsr_gym.dynamics import outputs, rk4_step
+from alsr_gym.envs import batch as envbatch
+from alsr_gym.envs.core import _Y_CENTER, _Y_SCALE, N_OBS_Y
+from alsr_gym.params import preset
+
+from .lqr import _IDX, _SIGN, NZ, GainSchedule, schedule
+
+_DEG = math.pi / 180.0
+# landing guidance, tuned on 30 cases of the moderate-turbulence set with the full-state
+# SAS (a coarse grid over these five values; see the closing note of the LQR issue)
+FLARE_HEIGHT = 5.0  # m
+FLARE_TAU = 0.8  # s: sink rate = (h - FLARE_TARGET) / FLARE_TAU in the flare
+FLARE_TARGET = -1.0  # m: aim the exponential below the ground so it completes
+APPROACH_SPEED = 38.0  # m/s
+FLARE_SPEED = 26.0  # m/s: a speed offset below the slowest trim bleeds speed in the flare
+AIM_SHORT = 100.0  # m: the glide path aims this far short of the mark (the float)
+FLARE_PITCH = 7 * _DEG  # nose-up offset in the flare
+GLIDE = 7 * _DEG
+
+
+def _act_scaling(task: str, preset_name: str) -> tuple[np.ndarray, np.ndarray]:
+    opts = envbatch.EnvOptions(task=task, preset=preset_name)
+    cfg = envbatch._cfg_vector(opts, preset(preset_name))
+    c = cfg[envbatch.Cfg.ACT_CENTER:envbatch.Cfg.ACT_CENTER + 7]
+    s = cfg[envbatch.Cfg.ACT_SCALE:envbatch.Cfg.ACT_SCALE + 7]
+    return np.array(c), np.array(s)
+
+
+class StateEstimator:
+    """EKF on the nonlinear model (13 states), measuring y (13) from the sensors."""
+
+    def __init__(self, task: str, sched: GainSchedule, preset_name: str, dt: float) -> None:
+        from filterpy.kalman import ExtendedKalmanFilter
+
+        self.params = preset(preset_name)
+        self.sched = sched
+        self.dt = dt
+        self.kf = ExtendedKalmanFilter(dim_x=13, dim_z=13)
+        std = envbatch._NOISE_STD[:13]
+        bias = envbatch._BIAS_STD[:13]
+        self.kf.R = np.diag(std**2 + bias**2)
+        acc = np.array([1.5, 1.5, 1.5, 0.3, 0.3, 0.3, 0.05, 0.05, 0.05, 0.01, 0.01, 0.01, 2.0])
+        self.kf.Q = np.diag((acc * dt) ** 2)
+        self._a = np.eye(13)
+        self._h = np.eye(13)
+        self._count = 0
+
+    def reset(self, y: np.ndarray) -> None:
+        x = np.zeros(13)
+        v, alpha, beta = y[0], y[1], y[2]
+        x[S.U] = v * math.cos(alpha) * math.cos(beta)
+        x[S.V] = v * math.sin(beta)
+        x[S.W] = v * math.sin(alpha) * math.cos(beta)
+        x[S.P], x[S.Q], x[S.R] = y[3], y[4], y[5]
+        x[S.PSI], x[S.THETA], x[S.PHI] = y[6], y[7], y[8]
+        x[S.XE], x[S.YE], x[S.ZE], x[S.OMEGA] = y[9], y[10], -y[11], y[12]
+        self.kf.x = x
+        self.kf.P = np.diag(np.r_[1, 1, 1, 0.01, 0.01, 0.01, 4, 4, 1, 0.01, 0.01, 0.01, 1.0])
+        self._count = 0
+
+    def _jacobians(self, x: np.ndarray, u: np.ndarray) -> None:
+        from alsr_gym.analysis import linearize
+
+        lin = linearize(x, u, self.params)
+        m = np.zeros((20, 20))
+        m[:13, :13] = lin.A * self.dt
+        from scipy.linalg import expm
+
+        self._a = expm(m)[:13, :13]
+        self._h = lin.C
+
+    def step(self, y: np.ndarray, u_applied: np.ndarray) -> np.ndarray:
+        """Predict with the controls held over the last step, then update with y."""
+        kf = self.kf
+        if self._count % 10 == 0:
+            self._jacobians(kf.x, u_applied)
+        self._count += 1
+        kf.x = rk4_step(kf.x, u_applied, self.params, self.dt)
+        kf.P = self._a @ kf.P @ self._a.T + kf.Q
+        z = y.copy()
+        hx = outputs(kf.x, u_applied, self.params)
+        # wrap the heading and bank innovations
+        for k in (6, 8):
+            z[k] = hx[k] + (z[k] - hx[k] + math.pi) % (2 * math.pi) - math.pi
+        kf.update(z, HJacobian=lambda _x: self._h, Hx=lambda _x: hx)
+        return np.asarray(kf.x).copy()
+
+
+class LQRController:
+    """Gain-scheduled LQR SAS with task guidance (SB3 ``predict`` interface)."""
+
+    def __init__(self, task: str, estimator: str = "ekf", preset_name: str = "alsr_av",
+                 dt: float = 0.02) -> None:
+        if estimator not in ("ekf", "none"):
+            raise ValueError(f"estimator must be 'ekf' or 'none', got {estimator!r}")
+        self.task = task
+        self.sched = schedule(task, preset_name, dt)
+        self.center, self.scale = _act_scaling(task, preset_name)
+        self.dt = dt
+        self.nominal_omega = preset(preset_name).rotor.nominal_speed
+        self.estimator = StateEstimator(task, self.sched, preset_name, dt) if estimator == "ekf" \
+            else None
+        self.name = "LQR + EKF" if estimator == "ekf" else "LQR (full state)"
+        self._true_state: np.ndarray | None = None
+        self.reset()
+
+    @classmethod
+    def for_task(cls, task: str, estimator: str = "ekf") -> LQRController:
+        return cls(task, estimator)
+
+    def reset(self) -> None:
+        self._started = False
+        self._u_env_trim: np.ndarray | None = None
+        self._last_act: np.ndarray | None = None
+        self._h_ref: float | None = None
+        self._flaring = False
+        self._true_state = None
+
+    def update_info(self, info: dict[str, Any]) -> None:
+        """Receives each step's info; the full-state variant reads ``info["state"]``."""
+        self._true_state = np.asarray(info["state"])
+
+    # ------------------------------------------------------------------ helpers
+    def _unscale(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        y = obs[:N_OBS_Y] * _Y_SCALE + _Y_CENTER
+        act = obs[N_OBS_Y:N_OBS_Y + 7] * self.scale + self.center
+        feat = obs[N_OBS_Y + 7:]
+        return y, act, feat
+
+    def _state(self, y: np.ndarray, act: np.ndarray) -> np.ndarray:
+        if self.estimator is None:
+            if self._true_state is None:
+                raise RuntimeError("the full-state LQR needs update_info(info) each step")
+            x = self._true_state.copy()
+            # the controller works with the heading relative to the reference, as observed
+            x[S.PSI] = y[6] if self._psi_offset is None else x[S.PSI] - self._psi_offset
+            return x
+        if not self._started:
+            self.estimator.reset(y)
+            return np.asarray(self.estimator.kf.x).copy()
+        return self.estimator.step(y, act)
+
+    def _references(self, x: np.ndarray, y: np.ndarray, feat: np.ndarray
+                    ) -> tuple[float, float, float, float, float]:
+        """(V_ref, h_ref, psi_ref, y_ref, omega_ref)."""
+        h = -x[S.ZE]
+        if self.task == "Stabilize":
+            v_ref = y[0] - feat[0] * 10.0
+            h_ref = y[11] - feat[1] * 50.0
+            return v_ref, h_ref, 0.0, x[S.YE], self.nominal_omega
+        if self.task == "Recovery":
+            v = float(np.linalg.norm(x[:3]))
+            return float(np.clip(v, 38.0, 70.0)), h, x[S.PSI], x[S.YE], self.nominal_omega
+        # landing: glide path to the mark, then the flare
+        to_go = feat[0] * 300.0
+        if h > FLARE_HEIGHT and not self._flaring:
+            v_ref = APPROACH_SPEED
+            # the glide path aims short of the mark by the flare's float
+            h_ref = math.tan(GLIDE) * max(to_go - AIM_SHORT, 0.0) + FLARE_HEIGHT * 0.5
+            h_ref = max(h_ref, FLARE_HEIGHT * 0.5)
+        else:
+            self._flaring = True
+            v_ref = FLARE_SPEED
+            # exponential flare: sink rate proportional to height above FLARE_TARGET
+            h_ref = FLARE_TARGET + (h - FLARE_TARGET) * math.exp(-self.dt / FLARE_TAU)
+        return v_ref, h_ref, 0.0, 0.0, self.nominal_omega
+
+    # -------------------------------------------------------------- interface
+    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
+                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+        obs = np.asarray(obs, dtype=float)
+        if obs.ndim == 2:
+            acts = [self.predict(o, None, None, deterministic)[0] for o in obs]
+            return np.array(acts), state
+        if episode_start is not None and np.any(episode_start) and self._started:
+            self.reset()
+        y, act, feat = self._unscale(obs)
+        if not self._started:
+            self._u_env_trim = act.copy()
+            self._psi_offset = None if self._true_state is None else \
+                self._true_state[S.PSI] - y[6]
+        x = self._state(y, act)
+        self._started = True
+        v_ref, h_ref, psi_ref, y_ref, om_ref = self._references(x, y, feat)
+        k, x_trim, u_trim = self.sched.at(v_ref)
+        z = x[_IDX] * _SIGN
+        z_ref = x_trim[_IDX] * _SIGN
+        z_ref[8] = psi_ref  # heading
+        z_ref[9] = h_ref  # altitude
+        z_ref[10] = y_ref  # cross-track position
+        z_ref[11] = om_ref
+        v_min = float(self.sched.speeds[0])
+        if v_ref < v_min:
+            z_ref[0] += v_ref - v_min  # slower than the slowest trim: a speed offset
+        if self.task == "Landing" and self._flaring:
+            z_ref[7] += FLARE_PITCH  # nose up: the rotor tilts back, arrests the sink
+        dz = z - z_ref
+        dz[8] = (dz[8] + math.pi) % (2 * math.pi) - math.pi
+        da = act - u_trim
+        cmd = u_trim - k @ np.concatenate([dz, da])
+        if self.task == "Recovery" and x[S.OMEGA] < 0.9 * self.nominal_omega:
+            # rotor-speed protection: less collective spins the rotor up
+            cmd[4] = min(cmd[4], u_trim[4] - 2 * _DEG)
+        assert self._u_env_trim is not None
+        action = (cmd - self._u_env_trim) / self.scale
+        return np.clip(action, -1.0, 1.0).astype(np.float32), state
+
+
+__all__ = ["FLARE_HEIGHT", "LQRController", "StateEstimator", "NZ"]

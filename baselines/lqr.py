@@ -1,0 +1,180 @@
+"""LQR stability augmentation designed from the model's own linearisation.
+
+Design (per task, per airspeed of a grid over 34-75 m/s):
+
+1. trim (:func:`alsr_gym.analysis.trim`, level; the landing design trims on the 7 deg
+   glide path) and linearise (:func:`alsr_gym.analysis.linearize`);
+2. keep the design states z = [u, v, w, p, q, r, phi, theta, psi, h, y_e, Omega] (the
+   rotor speed is a state of the design), discretise exactly (zero-order hold) at the
+   env's control step, and append the seven first-order actuators exactly as the env
+   steps them (a+ = a + alpha (c - a), then the aircraft sees a+ over the step), so the
+   design model is z+ = Phi z + Gamma a+;
+3. weight by Bryson's rule, Q = diag(1 / z_max^2), R = diag(1 / c_max^2), from the stated
+   largest acceptable deviations :data:`MAX_DEVIATION` and commands :data:`MAX_COMMAND`;
+4. solve the discrete Riccati equation with python-control's ``dlqr``.
+
+The gains, trims and design models are scheduled on airspeed by linear interpolation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+from scipy.linalg import expm
+
+from alsr_gym.analysis import LinearModel, linearize, modes, trim
+from alsr_gym.dynamics import ControlIdx as C
+from alsr_gym.dynamics import StateIdx as S
+from alsr_gym.envs.batch import _TAU
+from alsr_gym.params import AircraftParams, preset
+
+_DEG = math.pi / 180.0
+DESIGN_STATES = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "h", "y_e", "Omega")
+_IDX = [S.U, S.V, S.W, S.P, S.Q, S.R, S.PHI, S.THETA, S.PSI, S.ZE, S.YE, S.OMEGA]
+_SIGN = np.array([1, 1, 1, 1, 1, 1, 1, 1, 1, -1, 1, 1], dtype=float)  # h = -z_e
+NZ = len(DESIGN_STATES)
+GRID = (34.0, 39.0, 44.0, 49.0, 53.0, 58.0, 63.0, 68.0, 75.0)
+LANDING_GRID = (34.0, 38.0, 42.0, 46.0, 50.0, 55.0, 60.0)
+
+# Bryson's rule: the largest acceptable deviation of each design state, per task
+# (inf: not regulated). SI units.
+MAX_DEVIATION: dict[str, tuple[float, ...]] = {
+    #            u    v    w    p         q         r         phi      theta    psi
+    #            h     y_e    Omega
+    "Stabilize": (2.0, 3.0, 3.0, 10 * _DEG, 10 * _DEG, 10 * _DEG, 3 * _DEG, 3 * _DEG, 8 * _DEG,
+                  10.0, math.inf, 4.0),
+    "Recovery": (4.0, 3.0, 4.0, 10 * _DEG, 10 * _DEG, 10 * _DEG, 5 * _DEG, 8 * _DEG, math.inf,
+                 math.inf, math.inf, 3.0),
+    "Landing": (1.0, 3.0, 3.0, 10 * _DEG, 10 * _DEG, 10 * _DEG, 3 * _DEG, 3 * _DEG, 5 * _DEG,
+                1.0, 5.0, 4.0),
+}
+# the largest acceptable command deviation: rudder, elevons, thrust, theta_0, A1, B1
+MAX_COMMAND = (15 * _DEG, 15 * _DEG, 15 * _DEG, 300.0, 2 * _DEG, 2 * _DEG, 2 * _DEG)
+
+
+def _bryson(max_values: tuple[float, ...]) -> np.ndarray:
+    return np.diag([0.0 if math.isinf(v) else 1.0 / v**2 for v in max_values])
+
+
+@dataclass(frozen=True)
+class DesignPoint:
+    """One point of the schedule."""
+
+    airspeed: float
+    x_trim: np.ndarray  # (13,)
+    u_trim: np.ndarray  # (7,)
+    linear: LinearModel
+    A_d: np.ndarray  # (19, 19) discrete augmented design model [z; a]
+    B_d: np.ndarray  # (19, 7)
+    K: np.ndarray  # (7, 19): c - u_trim = -K [z - z_trim; a - u_trim]
+
+    def closed_loop_discrete(self) -> np.ndarray:
+        return self.A_d - self.B_d @ self.K
+
+
+def design_model(lin: LinearModel, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact discrete augmented model (19 x 19, 19 x 7) at step ``dt``."""
+    a = lin.A[np.ix_(_IDX, _IDX)] * np.outer(_SIGN, _SIGN)
+    b = lin.B[_IDX, :] * _SIGN[:, None]
+    m = np.zeros((NZ + 7, NZ + 7))
+    m[:NZ, :NZ], m[:NZ, NZ:] = a * dt, b * dt
+    e = expm(m)
+    phi, gam = e[:NZ, :NZ], e[:NZ, NZ:]
+    alpha = 1.0 - np.exp(-dt / _TAU)
+    ad = np.zeros((NZ + 7, NZ + 7))
+    bd = np.zeros((NZ + 7, 7))
+    ad[:NZ, :NZ] = phi
+    ad[:NZ, NZ:] = gam * (1.0 - alpha)
+    ad[NZ:, NZ:] = np.diag(1.0 - alpha)
+    bd[:NZ, :] = gam * alpha
+    bd[NZ:, :] = np.diag(alpha)
+    return ad, bd
+
+
+def dlqr(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """Discrete LQR gain by python-control (``dlqr``: the discrete Riccati equation)."""
+    import control
+
+    k, _, _ = control.dlqr(a, b, q, r)
+    return np.asarray(k)
+
+
+def design(params: AircraftParams, task: str, airspeed: float, dt: float = 0.02
+           ) -> DesignPoint:
+    """Trim, linearise, discretise and solve the LQR at one airspeed."""
+    gamma = -7 * _DEG if task == "Landing" else 0.0
+    tr = trim(params, airspeed, gamma).raise_if_failed()
+    lin = linearize(tr.x, tr.u, params)
+    ad, bd = design_model(lin, dt)
+    q = np.zeros((NZ + 7, NZ + 7))
+    q[:NZ, :NZ] = _bryson(MAX_DEVIATION[task])
+    # a small weight on the actuator states keeps the Riccati problem well posed
+    q[NZ:, NZ:] = 1e-6 * _bryson(MAX_COMMAND)
+    r = _bryson(MAX_COMMAND)
+    # unregulated integrators (heading, height, cross-track) never feed back: leave them
+    # out of the Riccati problem (their gains are zero)
+    keep = [i for i, v in enumerate(MAX_DEVIATION[task]) if math.isfinite(v)]
+    keep += list(range(NZ, NZ + 7))
+    k = np.zeros((7, NZ + 7))
+    k[:, keep] = dlqr(ad[np.ix_(keep, keep)], bd[keep], q[np.ix_(keep, keep)], r)
+    return DesignPoint(airspeed, tr.x, tr.u, lin, ad, bd, k)
+
+
+@dataclass(frozen=True)
+class GainSchedule:
+    """Design points over airspeed and their linear interpolation."""
+
+    task: str
+    dt: float
+    points: tuple[DesignPoint, ...]
+
+    @property
+    def speeds(self) -> np.ndarray:
+        return np.array([p.airspeed for p in self.points])
+
+    def _weights(self, airspeed: float) -> tuple[int, float]:
+        v = self.speeds
+        s = float(np.clip(airspeed, v[0], v[-1]))
+        k = int(np.clip(np.searchsorted(v, s) - 1, 0, len(v) - 2))
+        return k, (s - v[k]) / (v[k + 1] - v[k])
+
+    def at(self, airspeed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(K (7, 19), x_trim (13,), u_trim (7,)) interpolated at ``airspeed`` (m/s)."""
+        k, f = self._weights(airspeed)
+        p0, p1 = self.points[k], self.points[k + 1]
+        return ((1 - f) * p0.K + f * p1.K, (1 - f) * p0.x_trim + f * p1.x_trim,
+                (1 - f) * p0.u_trim + f * p1.u_trim)
+
+    def closed_loop_check(self, params: AircraftParams, airspeed: float
+                          ) -> tuple[np.ndarray, np.ndarray]:
+        """Open- and closed-loop discrete eigenvalues at any airspeed with the scheduled K."""
+        d = design(params, self.task, airspeed, self.dt)
+        k, _, _ = self.at(airspeed)
+        return np.linalg.eigvals(d.A_d), np.linalg.eigvals(d.A_d - d.B_d @ k)
+
+
+@lru_cache(maxsize=8)
+def schedule(task: str, preset_name: str = "alsr_av", dt: float = 0.02) -> GainSchedule:
+    """The gain schedule of a task (cached)."""
+    params = preset(preset_name)
+    grid = LANDING_GRID if task == "Landing" else GRID
+    return GainSchedule(task, dt, tuple(design(params, task, v, dt) for v in grid))
+
+
+def closed_loop_modes(point: DesignPoint) -> Any:
+    """Named modes of the continuous closed loop (actuators taken as ideal)."""
+    lin = point.linear
+    k_z = point.K[:, :NZ] * _SIGN[None, :]  # back to x coordinates
+    k_full = np.zeros((7, 13))
+    k_full[:, _IDX] = k_z
+    a_cl = lin.A - lin.B @ k_full
+    return modes(LinearModel(A=a_cl, B=lin.B, C=lin.C, D=lin.D, x0=lin.x0, u0=lin.u0,
+                             y0=lin.y0))
+
+
+__all__ = ["DESIGN_STATES", "GRID", "MAX_COMMAND", "MAX_DEVIATION", "C", "DesignPoint",
+           "GainSchedule", "closed_loop_modes", "design", "design_model", "dlqr", "schedule"]

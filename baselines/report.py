@@ -1,0 +1,254 @@
+"""LQR design report and evaluation on the fixed sets: one command for both.
+
+    python -m baselines.report --out results/lqr [--cases 100]
+
+Writes ``design.md`` (open- and closed-loop eigenvalues, damping and frequency of each
+named mode at each design speed, stability at intermediate speeds), ``poles.png``,
+``gains.png``, and ``evaluation.md`` / ``evaluation.csv`` / ``success.png`` (every task
+at every turbulence level, with and without the state estimator).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from agents.evaluate import evaluate, summarize
+from alsr_gym.envs import EVALUATION_LEVELS
+
+from .controller import LQRController
+from .lqr import _IDX, _SIGN, DESIGN_STATES, MAX_DEVIATION, NZ, DesignPoint, schedule
+
+TASKS = ("Stabilize", "Recovery", "Landing")
+_CHAR = {"phugoid": ("u", "theta"), "short_period": ("w", "q"), "dutch_roll": ("v", "r"),
+         "roll": ("p",), "spiral": ("phi",), "rotor_speed": ("Omega",),
+         "heading": ("psi",), "height": ("h",), "cross_track": ("y_e",)}
+_OSC = {"phugoid", "short_period", "dutch_roll"}
+
+
+def design_system(point: DesignPoint, task: str, closed: bool) -> tuple[np.ndarray, list[str]]:
+    """Continuous design model (regulated states only), open or closed loop (ideal
+    actuators), and its state names."""
+    lin = point.linear
+    a = lin.A[np.ix_(_IDX, _IDX)] * np.outer(_SIGN, _SIGN)
+    b = lin.B[_IDX, :] * _SIGN[:, None]
+    keep = [i for i, v in enumerate(MAX_DEVIATION[task]) if math.isfinite(v)]
+    if closed:
+        a = a - b @ point.K[:, :NZ]
+    return a[np.ix_(keep, keep)], [DESIGN_STATES[i] for i in keep]
+
+
+def named_roots(a: np.ndarray, names: list[str]) -> dict[str, complex]:
+    """Name the roots of ``a`` by participation (one name per root or pair)."""
+    lam, right = np.linalg.eig(a)
+    left = np.linalg.inv(right)
+    part = np.abs(left.T * right)
+    part /= part.sum(axis=0, keepdims=True)
+    cand = [k for k in range(lam.size) if lam[k].imag >= -1e-10]
+    labels = [m for m in _CHAR if all(s in names for s in _CHAR[m][:1])]
+    score = np.zeros((len(labels), len(cand)))
+    for i, m in enumerate(labels):
+        rows = [names.index(s) for s in _CHAR[m] if s in names]
+        for j, k in enumerate(cand):
+            osc = abs(lam[k].imag) > 1e-8
+            score[i, j] = part[rows, k].sum() - (0.0 if osc == (m in _OSC) else 0.5)
+    r, c = linear_sum_assignment(-score)
+    return {labels[i]: complex(lam[cand[j]]) for i, j in zip(r, c, strict=True)}
+
+
+def _fmt(lam: complex) -> str:
+    wn = abs(lam)
+    zeta = -lam.real / wn if wn > 0 else 1.0
+    return f"{lam.real:+.3f}{abs(lam.imag):+.3f}i (zeta {zeta:+.2f}, wn {wn:.2f})"
+
+
+def design_report(out: Path) -> dict[str, Any]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    lines = ["# LQR stability augmentation: design report", "",
+             "Designed from the model's own trim and linearisation (preset `alsr_av`, live "
+             "inflow), Bryson weights from `baselines.lqr.MAX_DEVIATION` / `MAX_COMMAND`, "
+             "`control.dlqr` on the exact zero-order-hold model at 50 Hz with the actuators. "
+             "Eigenvalues below are continuous-time (1/s), regulated states only, ideal "
+             "actuators for the naming; the stability column is the discrete closed loop "
+             "with the actuators (largest |z|, must be < 1).", ""]
+    result: dict[str, Any] = {}
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
+    gfig, gaxes = plt.subplots(1, 3, figsize=(15, 4.2))
+    for t_i, task in enumerate(TASKS):
+        sched = schedule(task)
+        lines += [f"## {task}", "", "| V (m/s) | mode | open loop | closed loop |",
+                  "|---|---|---|---|"]
+        for p in sched.points:
+            ao, names = design_system(p, task, False)
+            ac, _ = design_system(p, task, True)
+            ro, rc = named_roots(ao, names), named_roots(ac, names)
+            for m in ro:
+                closed = _fmt(rc[m]) if m in rc else "(merged with another root)"
+                lines.append(f"| {p.airspeed:g} | {m} | {_fmt(ro[m])} | {closed} |")
+            ev = np.linalg.eigvals(ac)
+            axes[t_i].plot(ev.real, ev.imag, "o", ms=3, color="C0")
+            eo = np.linalg.eigvals(ao)
+            axes[t_i].plot(eo.real, eo.imag, "x", ms=4, color="C3")
+            result.setdefault(task, []).append({
+                "airspeed": p.airspeed,
+                "open": {k: [v.real, v.imag] for k, v in ro.items()},
+                "closed": {k: [v.real, v.imag] for k, v in rc.items()}})
+        # stability with the scheduled gains between and at the design speeds
+        lines += ["", "| V (m/s) | largest discrete |z| closed loop (regulated states) | "
+                  "slowest closed-loop real part (1/s) |", "|---|---|---|"]
+        keep = [i for i, v in enumerate(MAX_DEVIATION[task]) if math.isfinite(v)]
+        keep += list(range(NZ, NZ + 7))
+        speeds = np.arange(sched.speeds[0], sched.speeds[-1] + 1e-9, 2.5)
+        from alsr_gym.params import preset
+
+        params = preset("alsr_av")
+        worst = []
+        for v in speeds:
+            _, cl = _regulated_closed_loop(sched, params, float(v), keep)
+            zmax = float(np.abs(cl).max())
+            slow = float(np.max(np.log(cl).real / sched.dt))
+            worst.append(zmax)
+            lines.append(f"| {v:.1f} | {zmax:.5f} | {slow:+.4f} |")
+        result.setdefault("stability", {})[task] = {"speeds": speeds.tolist(), "max_z": worst}
+        axes[t_i].set_title(f"{task}: x open loop, o closed loop")
+        axes[t_i].set_xlim(-12, 1)
+        axes[t_i].axvline(0, color="k", lw=0.6)
+        axes[t_i].grid(alpha=0.3)
+        axes[t_i].set_xlabel("real (1/s)")
+        # gains against airspeed: the largest entries
+        ks = np.array([p.K for p in sched.points])
+        flat = ks.reshape(len(sched.points), -1)
+        top = np.argsort(-np.abs(flat).max(axis=0))[:8]
+        for j in top:
+            ci, si = divmod(int(j), NZ + 7)
+            sname = DESIGN_STATES[si] if si < NZ else f"act{si - NZ}"
+            gaxes[t_i].plot(sched.speeds, flat[:, j], "o-", ms=3,
+                            label=f"{['rud', 'eL', 'eR', 'T', 'th0', 'A1', 'B1'][ci]}/{sname}")
+        gaxes[t_i].set_title(f"{task}: largest gains")
+        gaxes[t_i].set_xlabel("airspeed (m/s)")
+        gaxes[t_i].legend(fontsize=6)
+        gaxes[t_i].grid(alpha=0.3)
+        lines.append("")
+    axes[0].set_ylabel("imaginary (rad/s)")
+    fig.tight_layout()
+    fig.savefig(out / "poles.png", dpi=110)
+    gfig.tight_layout()
+    gfig.savefig(out / "gains.png", dpi=110)
+    plt.close("all")
+    lines += ["![poles](poles.png)", "", "![gains](gains.png)", ""]
+    (out / "design.md").write_text("\n".join(lines))
+    return result
+
+
+def _regulated_closed_loop(sched: Any, params: Any, v: float, keep: list[int]
+                           ) -> tuple[np.ndarray, np.ndarray]:
+    from .lqr import design
+
+    d = design(params, sched.task, v, sched.dt)
+    k, _, _ = sched.at(v)
+    acl = (d.A_d - d.B_d @ k)[np.ix_(keep, keep)]
+    return np.linalg.eigvals(d.A_d[np.ix_(keep, keep)]), np.linalg.eigvals(acl)
+
+
+def evaluation_report(out: Path, cases: int, levels: tuple[str, ...] = EVALUATION_LEVELS,
+                      tasks: tuple[str, ...] = TASKS) -> list[dict[str, Any]]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = []
+    for task in tasks:
+        for est in ("none", "ekf"):
+            ctrl = LQRController(task, est)
+            for level in levels:
+                t0 = time.perf_counter()
+                res = evaluate(ctrl, task, level, cases)
+                s = summarize(res)
+                row = {"task": task, "controller": ctrl.name, "turbulence": level,
+                       "n": s.n, "success": s.success, "ci_low": s.success_ci[0],
+                       "ci_high": s.success_ci[1], "seconds": time.perf_counter() - t0}
+                for key, (mean, half) in s.metrics.items():
+                    row[key] = mean
+                    row[key + "_ci"] = half
+                rows.append(row)
+                print(f"{task:9s} {ctrl.name:17s} {level:8s} success {s.success:6.1%} "
+                      f"[{s.success_ci[0]:.2f}, {s.success_ci[1]:.2f}] "
+                      f"({row['seconds']:.0f} s)", flush=True)
+    keys: list[str] = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    with open(out / "evaluation.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    md = ["# LQR on the fixed evaluation sets", "",
+          f"{cases} cases per task and level (evaluation set v0); success with its 95 % "
+          "Wilson interval; other metrics are means with 95 % half-widths.", "",
+          "| task | controller | turbulence | success | altitude loss (m) | min rotor speed "
+          "(rad/s) | task metric | control effort |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r["task"] == "Stabilize":
+            tm = f"rms error {r.get('rms_error', math.nan):.3f}"
+        elif r["task"] == "Recovery":
+            tm = f"time to recover {r.get('time_to_recover', math.nan):.2f} s"
+        else:
+            tm = (f"sink {r.get('touchdown_sink_rate', math.nan):.2f} m/s, "
+                  f"{r.get('distance_from_mark', math.nan):.1f} m from mark, "
+                  f"{r.get('touchdown_ground_speed', math.nan):.1f} m/s ground speed")
+        md.append(f"| {r['task']} | {r['controller']} | {r['turbulence']} | "
+                  f"{100 * r['success']:.0f} % [{100 * r['ci_low']:.0f}, "
+                  f"{100 * r['ci_high']:.0f}] | {r['altitude_loss']:.1f} | "
+                  f"{r['min_rotor_speed']:.1f} | {tm} | {r['control_effort']:.3f} |")
+    (out / "evaluation.md").write_text("\n".join(md) + "\n")
+    fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.8), squeeze=False)
+    for ax, task in zip(axes[0], tasks, strict=True):
+        for name in ("LQR (full state)", "LQR + EKF"):
+            sel = [r for r in rows if r["task"] == task and r["controller"] == name]
+            x = np.arange(len(sel))
+            ax.errorbar(x, [r["success"] for r in sel],
+                        yerr=[[r["success"] - r["ci_low"] for r in sel],
+                              [r["ci_high"] - r["success"] for r in sel]],
+                        marker="o", capsize=3, label=name)
+            ax.set_xticks(x, [r["turbulence"] for r in sel])
+        ax.set_ylim(-0.05, 1.05)
+        ax.set_title(task)
+        ax.set_ylabel("success rate")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "success.png", dpi=110)
+    plt.close(fig)
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True)
+    p.add_argument("--cases", type=int, default=100)
+    p.add_argument("--no-evaluation", action="store_true")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    design_report(out)
+    print(f"wrote {out / 'design.md'}")
+    if not args.no_evaluation:
+        evaluation_report(out, args.cases)
+        print(f"wrote {out / 'evaluation.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
