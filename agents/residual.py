@@ -1,0 +1,47 @@
+"""Residual PPO: the agent's action is added, scaled, to the LQR SAS's action.
+
+The base controller is the deployable one (LQR + EKF on the sensor observations), one per
+env, reset with its env; the PPO action a in [-1, 1] becomes
+clip(a_LQR + scale a, -1, 1). Evaluation (:class:`agents.ppo.PPOPolicy`) rebuilds the same
+sum, so training and scoring see the same closed loop.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvWrapper
+
+
+class ResidualLQRVecEnv(VecEnvWrapper):
+    """Wraps the batched SB3 VecEnv of a task with a per-env LQR base controller."""
+
+    def __init__(self, venv: VecEnv, scale: float, estimator: str = "ekf") -> None:
+        from baselines.controller import LQRController
+
+        super().__init__(venv)
+        task = venv.options.task  # type: ignore[attr-defined]
+        self.scale = float(scale)
+        self.base = [LQRController(task, estimator) for _ in range(venv.num_envs)]
+        self._obs: np.ndarray | None = None
+
+    def reset(self) -> np.ndarray:
+        obs = self.venv.reset()
+        for c in self.base:
+            c.reset()
+        self._obs = np.asarray(obs)
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        assert self._obs is not None, "reset() first"
+        acts = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
+        base = np.array([c.predict(o)[0] for c, o in zip(self.base, self._obs, strict=True)])
+        self.venv.step_async(np.clip(base + self.scale * acts, -1.0, 1.0))
+
+    def step_wait(self) -> Any:
+        obs, rewards, dones, infos = self.venv.step_wait()
+        for i in np.flatnonzero(dones):
+            self.base[i].reset()
+        self._obs = np.asarray(obs)
+        return obs, rewards, dones, infos

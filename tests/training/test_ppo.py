@@ -1,0 +1,55 @@
+"""PPO: a short training run beats a random policy; shipped checkpoints reproduce their
+published metrics. Select with ``-m training``."""
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+from agents.config import CONFIGS  # noqa: E402
+from agents.evaluate import RandomPolicy, evaluate, summarize  # noqa: E402
+from agents.ppo import PPOPolicy, train  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+CHECKPOINTS = ROOT / "checkpoints"
+
+
+@pytest.mark.training
+def test_short_ppo_run_beats_random(tmp_path: Path) -> None:
+    """60k steps on Stabilize (about a minute here) already beat uniform random actions."""
+    cfg = dataclasses.replace(CONFIGS["Stabilize"], n_envs=16, n_steps=256, batch_size=1024,
+                              eval_freq=10**9, eval_cases=2,
+                              env_kwargs={"turbulence": "light"})
+    meta = train(cfg, seed=1, out=tmp_path, timesteps=60_000, progress_bar=False)
+    assert meta["timesteps"] >= 60_000
+    assert (tmp_path / "model.zip").exists() and (tmp_path / "vecnormalize.pkl").exists()
+    ppo = summarize(evaluate(PPOPolicy.load(tmp_path), "Stabilize", "light", 4))
+    rnd = summarize(evaluate(RandomPolicy(seed=0), "Stabilize", "light", 4))
+    assert ppo.metrics["return"][0] > rnd.metrics["return"][0] + 50.0
+    # resume continues the step count from the checkpoint
+    meta2 = train(cfg, seed=1, out=tmp_path / "resumed", resume=tmp_path, timesteps=8192,
+                  progress_bar=False)
+    assert meta2["timesteps"] >= meta["timesteps"] + 8192
+
+
+def _published() -> list[tuple[str, dict]]:  # type: ignore[type-arg]
+    path = CHECKPOINTS / "published.json"
+    if not path.exists():
+        return []
+    return list(json.loads(path.read_text()).items())
+
+
+@pytest.mark.training
+@pytest.mark.parametrize(("name", "entry"), _published())
+def test_shipped_checkpoint_reproduces_its_metrics(name: str, entry: dict) -> None:  # type: ignore[type-arg]
+    """Deterministic evaluation of the shipped model on the published cases: the success
+    count within one case and the mean return within 2 %."""
+    pol = PPOPolicy.load(CHECKPOINTS / name)
+    s = summarize(evaluate(pol, entry["task"], entry["turbulence"], entry["cases"]))
+    assert abs(s.success * s.n - entry["success"] * entry["cases"]) <= 1
+    assert s.metrics["return"][0] == pytest.approx(entry["return"], rel=0.02, abs=1.0)
+    assert np.isfinite(s.metrics["return"][1])
