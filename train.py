@@ -28,8 +28,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--eval-freq", type=int, default=None)
     p.add_argument("--eval-cases", type=int, default=None)
     p.add_argument("--lr", type=float, default=None, help="learning rate")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=JSON",
-                   help="override any PPOConfig field, e.g. --set gamma=0.995")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=JSON",
+        help="override any PPOConfig field, e.g. --set gamma=0.995",
+    )
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--verbose", type=int, default=0)
     args = p.parse_args(argv)
@@ -56,10 +61,20 @@ def main(argv: list[str] | None = None) -> int:
     if "net_arch" in changes:
         changes["net_arch"] = tuple(changes["net_arch"])  # type: ignore[arg-type]
     cfg = dataclasses.replace(cfg, **changes)  # type: ignore[arg-type]
-    meta = train(cfg, args.seed, args.out, resume=args.resume, timesteps=args.timesteps,
-                 progress_bar=not args.no_progress, verbose=args.verbose)
-    print(json.dumps({k: meta[k] for k in ("timesteps", "wall_clock_s", "env_steps_per_s",
-                                           "interrupted")}))
+    meta = train(
+        cfg,
+        args.seed,
+        args.out,
+        resume=args.resume,
+        timesteps=args.timesteps,
+        progress_bar=not args.no_progress,
+        verbose=args.verbose,
+    )
+    print(
+        json.dumps(
+            {k: meta[k] for k in ("timesteps", "wall_clock_s", "env_steps_per_s", "interrupted")}
+        )
+    )
     return 130 if meta["interrupted"] else 0
 
 

@@ -42,8 +42,7 @@ def make_controller(kind: str, task: str, checkpoints: Path) -> Any | None:
         return LQRController(task, "none" if kind == "lqr" else "ekf")
     from .ppo import PPOPolicy
 
-    folder = checkpoints / (f"ppo_{task.lower()}" if kind == "ppo"
-                            else f"residual_{task.lower()}")
+    folder = checkpoints / (f"ppo_{task.lower()}" if kind == "ppo" else f"residual_{task.lower()}")
     if not (folder / "model.zip").exists():
         return None
     return PPOPolicy.load(folder)
@@ -53,15 +52,27 @@ def _task_metric(task: str, r: dict[str, Any]) -> str:
     if task == "Stabilize":
         return f"rms error {r.get('rms_error', math.nan):.3f}"
     if task == "Recovery":
-        return (f"time to recover {r.get('time_to_recover', math.nan):.2f} s, altitude loss "
-                f"{r.get('altitude_loss', math.nan):.1f} m")
-    return (f"sink {r.get('touchdown_sink_rate', math.nan):.2f} m/s, "
-            f"{r.get('distance_from_mark', math.nan):.1f} m from mark, "
-            f"{r.get('touchdown_ground_speed', math.nan):.1f} m/s")
+        return (
+            f"time to recover {r.get('time_to_recover', math.nan):.2f} s, altitude loss "
+            f"{r.get('altitude_loss', math.nan):.1f} m"
+        )
+    return (
+        f"sink {r.get('touchdown_sink_rate', math.nan):.2f} m/s, "
+        f"{r.get('distance_from_mark', math.nan):.1f} m from mark, "
+        f"{r.get('touchdown_ground_speed', math.nan):.1f} m/s"
+    )
 
 
-def compare(out: Path, tasks: tuple[str, ...], levels: tuple[str, ...], cases: int,
-            kinds: tuple[str, ...], checkpoints: Path) -> list[dict[str, Any]]:
+def compare(
+    out: Path,
+    tasks: tuple[str, ...],
+    levels: tuple[str, ...],
+    cases: int,
+    kinds: tuple[str, ...],
+    checkpoints: Path,
+    stem: str = "comparison",
+) -> list[dict[str, Any]]:
+    """Evaluate every controller kind on every task and level; write ``stem``.md/.csv."""
     rows: list[dict[str, Any]] = []
     for task in tasks:
         for kind in kinds:
@@ -73,44 +84,74 @@ def compare(out: Path, tasks: tuple[str, ...], levels: tuple[str, ...], cases: i
                 t0 = time.perf_counter()
                 s = summarize(evaluate(ctrl, task, level, cases))
                 row: dict[str, Any] = {
-                    "task": task, "controller": getattr(ctrl, "name", kind), "kind": kind,
-                    "turbulence": level, "n": s.n, "success": s.success,
-                    "ci_low": s.success_ci[0], "ci_high": s.success_ci[1]}
+                    "task": task,
+                    "controller": getattr(ctrl, "name", kind),
+                    "kind": kind,
+                    "turbulence": level,
+                    "n": s.n,
+                    "success": s.success,
+                    "ci_low": s.success_ci[0],
+                    "ci_high": s.success_ci[1],
+                }
                 for key, (mean, half) in s.metrics.items():
                     row[key], row[key + "_ci"] = mean, half
                 rows.append(row)
-                print(f"{task:9s} {row['controller']:17s} {level:8s} success "
-                      f"{s.success:6.1%} [{s.success_ci[0]:.2f}, {s.success_ci[1]:.2f}] "
-                      f"({time.perf_counter() - t0:.0f} s)", flush=True)
+                print(
+                    f"{task:9s} {row['controller']:17s} {level:8s} success "
+                    f"{s.success:6.1%} [{s.success_ci[0]:.2f}, {s.success_ci[1]:.2f}] "
+                    f"({time.perf_counter() - t0:.0f} s)",
+                    flush=True,
+                )
     keys: list[str] = []
     for r in rows:
         keys += [k for k in r if k not in keys]
-    with open(out / "comparison.csv", "w", newline="") as f:
+    with open(out / f"{stem}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         w.writerows(rows)
-    md = ["# Controllers on the fixed evaluation sets (v0)", "",
-          f"{cases} cases per task and turbulence level; success with its 95 % Wilson "
-          "interval; metric means over the episodes that have them.", ""]
+    md = [
+        "# Controllers on the fixed evaluation sets (v0)",
+        "",
+        f"{cases} cases per task and turbulence level; success with its 95 % Wilson "
+        "interval; metric means over the episodes that have them.",
+        "",
+    ]
     for task in tasks:
-        md += [f"## {task}", "", "| controller | " + " | ".join(levels) + " | metrics "
-               "(moderate) |", "|---" * (len(levels) + 2) + "|"]
+        md += [
+            f"## {task}",
+            "",
+            "| controller | " + " | ".join(levels) + " | metrics (moderate) |",
+            "|---" * (len(levels) + 2) + "|",
+        ]
         for kind in kinds:
             sel = {r["turbulence"]: r for r in rows if r["task"] == task and r["kind"] == kind}
             if not sel:
                 continue
             name = next(iter(sel.values()))["controller"]
-            cells = [f"{100 * sel[lv]['success']:.0f} % [{100 * sel[lv]['ci_low']:.0f}-"
-                     f"{100 * sel[lv]['ci_high']:.0f}]" if lv in sel else "-" for lv in levels]
+            cells = [
+                f"{100 * sel[lv]['success']:.0f} % [{100 * sel[lv]['ci_low']:.0f}-"
+                f"{100 * sel[lv]['ci_high']:.0f}]"
+                if lv in sel
+                else "-"
+                for lv in levels
+            ]
             ref = sel.get("moderate", next(iter(sel.values())))
             md.append(f"| {name} | " + " | ".join(cells) + f" | {_task_metric(task, ref)} |")
         md.append("")
-    (out / "comparison.md").write_text("\n".join(md) + "\n")
+    (out / f"{stem}.md").write_text("\n".join(md) + "\n")
     return rows
 
 
-def plots(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
-          levels: tuple[str, ...], kinds: tuple[str, ...], checkpoints: Path) -> None:
+def plots(
+    out: Path,
+    rows: list[dict[str, Any]],
+    tasks: tuple[str, ...],
+    levels: tuple[str, ...],
+    kinds: tuple[str, ...],
+    checkpoints: Path,
+    histories: bool = True,
+) -> None:
+    """Success against turbulence; optionally time histories and learning curves."""
     import gymnasium as gym
     import matplotlib
 
@@ -124,10 +165,17 @@ def plots(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
             if not sel:
                 continue
             x = [levels.index(r["turbulence"]) for r in sel]
-            ax.errorbar(x, [r["success"] for r in sel],
-                        yerr=[[r["success"] - r["ci_low"] for r in sel],
-                              [r["ci_high"] - r["success"] for r in sel]],
-                        marker="o", capsize=3, label=sel[0]["controller"])
+            ax.errorbar(
+                x,
+                [r["success"] for r in sel],
+                yerr=[
+                    [r["success"] - r["ci_low"] for r in sel],
+                    [r["ci_high"] - r["success"] for r in sel],
+                ],
+                marker="o",
+                capsize=3,
+                label=sel[0]["controller"],
+            )
         ax.set_xticks(range(len(levels)), levels)
         ax.set_ylim(-0.05, 1.05)
         ax.set_title(task)
@@ -137,17 +185,29 @@ def plots(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
     fig.tight_layout()
     fig.savefig(out / "success_vs_turbulence.png", dpi=110)
     plt.close(fig)
+    if not histories:
+        return
 
     # time histories of three cases, moderate turbulence, each controller side by side
-    channels = {"Stabilize": ((10, "theta (deg)", 180 / math.pi), (9, "phi (deg)", 180 / math.pi),
-                              (8, "altitude (m)", -1.0)),
-                "Recovery": ((9, "phi (deg)", 180 / math.pi), (12, "Omega (rad/s)", 1.0),
-                             (8, "altitude (m)", -1.0)),
-                "Landing": ((6, "north (m)", 1.0), (8, "altitude (m)", -1.0),
-                            (0, "u (m/s)", 1.0))}
+    channels = {
+        "Stabilize": (
+            (10, "theta (deg)", 180 / math.pi),
+            (9, "phi (deg)", 180 / math.pi),
+            (8, "altitude (m)", -1.0),
+        ),
+        "Recovery": (
+            (9, "phi (deg)", 180 / math.pi),
+            (12, "Omega (rad/s)", 1.0),
+            (8, "altitude (m)", -1.0),
+        ),
+        "Landing": ((6, "north (m)", 1.0), (8, "altitude (m)", -1.0), (0, "u (m/s)", 1.0)),
+    }
     for task in tasks:
-        present = [k for k in kinds if k not in ("random",) and
-                   make_controller(k, task, checkpoints) is not None]
+        present = [
+            k
+            for k in kinds
+            if k not in ("random",) and make_controller(k, task, checkpoints) is not None
+        ]
         cases = evaluation_set(task, "moderate", 3)
         fig, axes = plt.subplots(3, len(cases), figsize=(5 * len(cases), 7.5), squeeze=False)
         env = gym.make(f"ALSR/{task}-v0")
@@ -176,8 +236,13 @@ def plots(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
             if not path.exists():
                 continue
             data = np.genfromtxt(path, delimiter=",", names=True)
-            ax.plot(np.atleast_1d(data["timesteps"]), np.atleast_1d(data["eval_success"]),
-                    "o-", ms=3, label=f"{prefix} {task}")
+            ax.plot(
+                np.atleast_1d(data["timesteps"]),
+                np.atleast_1d(data["eval_success"]),
+                "o-",
+                ms=3,
+                label=f"{prefix} {task}",
+            )
     ax.set_xlabel("environment steps")
     ax.set_ylabel("success on the fixed cases (light)")
     ax.grid(alpha=0.3)
@@ -191,8 +256,9 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", default="results/comparison")
     p.add_argument("--tasks", nargs="+", default=list(TASKS), choices=TASKS)
-    p.add_argument("--levels", nargs="+", default=list(EVALUATION_LEVELS),
-                   choices=EVALUATION_LEVELS)
+    p.add_argument(
+        "--levels", nargs="+", default=list(EVALUATION_LEVELS), choices=EVALUATION_LEVELS
+    )
     p.add_argument("--cases", type=int, default=100)
     p.add_argument("--controllers", nargs="+", default=list(CONTROLLERS), choices=CONTROLLERS)
     p.add_argument("--checkpoints", default="checkpoints")
@@ -201,11 +267,23 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    rows = compare(out, tuple(args.tasks), tuple(args.levels), args.cases,
-                   tuple(args.controllers), Path(args.checkpoints))
+    rows = compare(
+        out,
+        tuple(args.tasks),
+        tuple(args.levels),
+        args.cases,
+        tuple(args.controllers),
+        Path(args.checkpoints),
+    )
     if not args.no_plots:
-        plots(out, rows, tuple(args.tasks), tuple(args.levels), tuple(args.controllers),
-              Path(args.checkpoints))
+        plots(
+            out,
+            rows,
+            tuple(args.tasks),
+            tuple(args.levels),
+            tuple(args.controllers),
+            Path(args.checkpoints),
+        )
     print(f"wrote {out / 'comparison.md'} ({time.perf_counter() - t0:.0f} s)")
     return 0
 

@@ -41,8 +41,15 @@ class PPOConfig:
     def __post_init__(self) -> None:
         if self.task not in ("Stabilize", "Recovery", "Landing"):
             raise ValueError(f"unknown task {self.task!r}")
-        for name in ("n_envs", "n_steps", "batch_size", "n_epochs", "total_timesteps",
-                     "eval_freq", "eval_cases"):
+        for name in (
+            "n_envs",
+            "n_steps",
+            "batch_size",
+            "n_epochs",
+            "total_timesteps",
+            "eval_freq",
+            "eval_cases",
+        ):
             if getattr(self, name) < 1:
                 raise ValueError(f"PPOConfig.{name} must be >= 1")
         if (self.n_envs * self.n_steps) % self.batch_size:
@@ -61,10 +68,13 @@ class PPOConfig:
 
 
 CONFIGS: dict[str, PPOConfig] = {
-    "Stabilize": PPOConfig("Stabilize", total_timesteps=3_000_000,
-                           env_kwargs={"turbulence": "random"}),
-    "Recovery": PPOConfig("Recovery", total_timesteps=4_000_000,
-                          env_kwargs={"turbulence": "random"}),
-    "Landing": PPOConfig("Landing", total_timesteps=6_000_000, gamma=0.995,
-                         env_kwargs={"turbulence": "random"}),
+    "Stabilize": PPOConfig(
+        "Stabilize", total_timesteps=3_000_000, env_kwargs={"turbulence": "random"}
+    ),
+    "Recovery": PPOConfig(
+        "Recovery", total_timesteps=4_000_000, env_kwargs={"turbulence": "random"}
+    ),
+    "Landing": PPOConfig(
+        "Landing", total_timesteps=6_000_000, gamma=0.995, env_kwargs={"turbulence": "random"}
+    ),
 }

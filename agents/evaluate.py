@@ -22,8 +22,13 @@ from alsr_gym.envs import evaluation_set
 
 
 class Controller(Protocol):
-    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
-                deterministic: bool = True) -> tuple[np.ndarray, Any]: ...
+    def predict(
+        self,
+        obs: np.ndarray,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, Any]: ...
 
 
 class ZeroPolicy:
@@ -34,8 +39,13 @@ class ZeroPolicy:
     def __init__(self, action_dim: int = 7) -> None:
         self.action_dim = action_dim
 
-    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
-                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+    def predict(
+        self,
+        obs: np.ndarray,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, Any]:
         shape = (self.action_dim,) if np.ndim(obs) == 1 else (len(obs), self.action_dim)
         return np.zeros(shape, dtype=np.float32), state
 
@@ -49,14 +59,20 @@ class RandomPolicy:
         self.action_dim = action_dim
         self.rng = np.random.default_rng(seed)
 
-    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
-                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+    def predict(
+        self,
+        obs: np.ndarray,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, Any]:
         shape = (self.action_dim,) if np.ndim(obs) == 1 else (len(obs), self.action_dim)
         return self.rng.uniform(-1, 1, shape).astype(np.float32), state
 
 
-def run_episode(env: gym.Env, controller: Any, seed: int, options: dict[str, Any],
-                record: bool = False) -> dict[str, Any]:
+def run_episode(
+    env: gym.Env, controller: Any, seed: int, options: dict[str, Any], record: bool = False
+) -> dict[str, Any]:
     """One episode; returns the episode metrics, the return and (optionally) the states."""
     obs, info = env.reset(seed=seed, options=options)
     if hasattr(controller, "reset"):
@@ -87,9 +103,14 @@ def run_episode(env: gym.Env, controller: Any, seed: int, options: dict[str, Any
     return m
 
 
-def evaluate(controller: Any, task: str, turbulence: str, n_cases: int = 100,
-             env_kwargs: dict[str, Any] | None = None,
-             progress: Callable[[int, int], None] | None = None) -> list[dict[str, Any]]:
+def evaluate(
+    controller: Any,
+    task: str,
+    turbulence: str,
+    n_cases: int = 100,
+    env_kwargs: dict[str, Any] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> list[dict[str, Any]]:
     """Run ``controller`` on the first ``n_cases`` of a task's fixed set at one level."""
     env = gym.make(f"ALSR/{task}-v0", **(env_kwargs or {}))
     out = []
@@ -127,8 +148,11 @@ def summarize(results: Iterable[dict[str, Any]]) -> Summary:
     res = list(results)
     n = len(res)
     k = sum(bool(r["success"]) for r in res)
-    keys = [key for key, v in res[0].items() if isinstance(v, (int, float)) and
-            not isinstance(v, bool) and key not in ("steps",)]
+    keys = [
+        key
+        for key, v in res[0].items()
+        if isinstance(v, (int, float)) and not isinstance(v, bool) and key not in ("steps",)
+    ]
     metrics = {}
     for key in keys:
         vals = np.array([r[key] for r in res], dtype=float)

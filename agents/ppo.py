@@ -31,8 +31,7 @@ def make_vec_env(config: PPOConfig, seed: int, n_envs: int | None = None) -> Any
     """The batched SB3 VecEnv of a task (residual-LQR wrapped if the config says so)."""
     from alsr_gym.envs.sb3 import AutogyroSB3VecEnv
 
-    venv = AutogyroSB3VecEnv(config.task, n_envs or config.n_envs, seed=seed,
-                             **config.env_kwargs)
+    venv = AutogyroSB3VecEnv(config.task, n_envs or config.n_envs, seed=seed, **config.env_kwargs)
     if config.residual:
         from .residual import ResidualLQRVecEnv
 
@@ -45,8 +44,15 @@ class PPOPolicy:
 
     name = "PPO"
 
-    def __init__(self, model: Any, obs_rms: Any, clip_obs: float = 10.0, epsilon: float = 1e-8,
-                 residual_scale: float | None = None, task: str | None = None) -> None:
+    def __init__(
+        self,
+        model: Any,
+        obs_rms: Any,
+        clip_obs: float = 10.0,
+        epsilon: float = 1e-8,
+        residual_scale: float | None = None,
+        task: str | None = None,
+    ) -> None:
         self.model = model
         self.mean = np.asarray(obs_rms.mean)
         self.std = np.sqrt(np.asarray(obs_rms.var) + epsilon)
@@ -63,8 +69,13 @@ class PPOPolicy:
         if self.base is not None:
             self.base.reset()
 
-    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
-                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+    def predict(
+        self,
+        obs: np.ndarray,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, Any]:
         o = np.clip((np.asarray(obs) - self.mean) / self.std, -self.clip, self.clip)
         a, _ = self.model.predict(o.astype(np.float32), deterministic=deterministic)
         if self.base is not None:
@@ -95,9 +106,16 @@ def _save(model: Any, venv: Any, folder: Path) -> None:
     venv.save(str(folder / "vecnormalize.pkl"))
 
 
-def train(config: PPOConfig, seed: int, out: str | Path, *, resume: str | Path | None = None,
-          timesteps: int | None = None, progress_bar: bool = True, verbose: int = 0
-          ) -> dict[str, Any]:
+def train(
+    config: PPOConfig,
+    seed: int,
+    out: str | Path,
+    *,
+    resume: str | Path | None = None,
+    timesteps: int | None = None,
+    progress_bar: bool = True,
+    verbose: int = 0,
+) -> dict[str, Any]:
     """Train PPO on ``config.task``; Ctrl-C saves a checkpoint and returns.
 
     Returns a summary dict (timesteps, wall time, final evaluation).
@@ -117,20 +135,34 @@ def train(config: PPOConfig, seed: int, out: str | Path, *, resume: str | Path |
         venv.training = True
         model = PPO.load(Path(resume) / "model.zip", env=venv, device="cpu")
     else:
-        venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=10.0,
-                            gamma=config.gamma)
-        model = PPO(
-            "MlpPolicy", venv, n_steps=config.n_steps, batch_size=config.batch_size,
-            n_epochs=config.n_epochs, learning_rate=config.learning_rate, gamma=config.gamma,
-            gae_lambda=config.gae_lambda, clip_range=config.clip_range,
-            ent_coef=config.ent_coef, vf_coef=config.vf_coef,
-            max_grad_norm=config.max_grad_norm, seed=seed, device="cpu", verbose=verbose,
-            tensorboard_log=str(out / "tb"),
-            policy_kwargs={"net_arch": list(config.net_arch),
-                           "log_std_init": config.log_std_init},
+        venv = VecNormalize(
+            venv, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=config.gamma
         )
-    meta = {"config": config.to_dict(), "seed": seed, "resumed_from": str(resume) if resume
-            else None, "started": time.strftime("%Y-%m-%dT%H:%M:%S")}
+        model = PPO(
+            "MlpPolicy",
+            venv,
+            n_steps=config.n_steps,
+            batch_size=config.batch_size,
+            n_epochs=config.n_epochs,
+            learning_rate=config.learning_rate,
+            gamma=config.gamma,
+            gae_lambda=config.gae_lambda,
+            clip_range=config.clip_range,
+            ent_coef=config.ent_coef,
+            vf_coef=config.vf_coef,
+            max_grad_norm=config.max_grad_norm,
+            seed=seed,
+            device="cpu",
+            verbose=verbose,
+            tensorboard_log=str(out / "tb"),
+            policy_kwargs={"net_arch": list(config.net_arch), "log_std_init": config.log_std_init},
+        )
+    meta = {
+        "config": config.to_dict(),
+        "seed": seed,
+        "resumed_from": str(resume) if resume else None,
+        "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
+    }
     (out / "config.json").write_text(json.dumps(meta, indent=1))
     curve_path = out / "learning_curve.csv"
     new_curve = not curve_path.exists() or resume is None
@@ -151,15 +183,30 @@ def train(config: PPOConfig, seed: int, out: str | Path, *, resume: str | Path |
             return True
 
         def _evaluate(self) -> None:
-            pol = PPOPolicy(self.model, venv.obs_rms, venv.clip_obs, venv.epsilon,
-                            config.residual_scale if config.residual else None, config.task)
-            res = evaluate(pol, config.task, config.eval_turbulence, config.eval_cases,
-                           {k: v for k, v in config.env_kwargs.items() if k != "turbulence"})
+            pol = PPOPolicy(
+                self.model,
+                venv.obs_rms,
+                venv.clip_obs,
+                venv.epsilon,
+                config.residual_scale if config.residual else None,
+                config.task,
+            )
+            res = evaluate(
+                pol,
+                config.task,
+                config.eval_turbulence,
+                config.eval_cases,
+                {k: v for k, v in config.env_kwargs.items() if k != "turbulence"},
+            )
             s = summarize(res)
             ret = s.metrics["return"][0]
             score = s.success + 1e-4 * ret
-            row = [self.num_timesteps, round(time.perf_counter() - t_start, 1),
-                   round(s.success, 4), round(ret, 3)]
+            row = [
+                self.num_timesteps,
+                round(time.perf_counter() - t_start, 1),
+                round(s.success, 4),
+                round(ret, 3),
+            ]
             with open(curve_path, "a", newline="") as f:
                 csv.writer(f).writerow(row)
             self.logger.record("eval/success", s.success)
@@ -168,8 +215,10 @@ def train(config: PPOConfig, seed: int, out: str | Path, *, resume: str | Path |
                 best["score"] = score
                 _save(self.model, venv, out / "best")
             if verbose or os.environ.get("ALSR_VERBOSE"):
-                print(f"eval at {self.num_timesteps}: success {s.success:.2f}, return {ret:.1f}",
-                      flush=True)
+                print(
+                    f"eval at {self.num_timesteps}: success {s.success:.2f}, return {ret:.1f}",
+                    flush=True,
+                )
 
     class Checkpoint(BaseCallback):
         def __init__(self, every: int) -> None:
@@ -189,9 +238,13 @@ def train(config: PPOConfig, seed: int, out: str | Path, *, resume: str | Path |
     evaluator = FixedSetEval()
     interrupted = False
     try:
-        model.learn(total_timesteps=total, callback=[evaluator, Checkpoint(config.eval_freq * 2)],
-                    progress_bar=progress_bar, reset_num_timesteps=resume is None,
-                    tb_log_name="ppo")
+        model.learn(
+            total_timesteps=total,
+            callback=[evaluator, Checkpoint(config.eval_freq * 2)],
+            progress_bar=progress_bar,
+            reset_num_timesteps=resume is None,
+            tb_log_name="ppo",
+        )
     except KeyboardInterrupt:
         interrupted = True
         print("interrupted: saving a checkpoint", flush=True)
@@ -199,8 +252,13 @@ def train(config: PPOConfig, seed: int, out: str | Path, *, resume: str | Path |
     _save(model, venv, out)
     if not interrupted:
         evaluator._evaluate()
-    meta.update({"timesteps": int(model.num_timesteps), "wall_clock_s": round(wall, 1),
-                 "interrupted": interrupted,
-                 "env_steps_per_s": round(model.num_timesteps / max(wall, 1e-9), 1)})
+    meta.update(
+        {
+            "timesteps": int(model.num_timesteps),
+            "wall_clock_s": round(wall, 1),
+            "interrupted": interrupted,
+            "env_steps_per_s": round(model.num_timesteps / max(wall, 1e-9), 1),
+        }
+    )
     (out / "config.json").write_text(json.dumps(meta, indent=1))
     return meta

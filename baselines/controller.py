@@ -49,8 +49,8 @@ GLIDE = 7 * _DEG
 def _act_scaling(task: str, preset_name: str) -> tuple[np.ndarray, np.ndarray]:
     opts = envbatch.EnvOptions(task=task, preset=preset_name)
     cfg = envbatch._cfg_vector(opts, preset(preset_name))
-    c = cfg[envbatch.Cfg.ACT_CENTER:envbatch.Cfg.ACT_CENTER + 7]
-    s = cfg[envbatch.Cfg.ACT_SCALE:envbatch.Cfg.ACT_SCALE + 7]
+    c = cfg[envbatch.Cfg.ACT_CENTER : envbatch.Cfg.ACT_CENTER + 7]
+    s = cfg[envbatch.Cfg.ACT_SCALE : envbatch.Cfg.ACT_SCALE + 7]
     return np.array(c), np.array(s)
 
 
@@ -117,8 +117,9 @@ class StateEstimator:
 class LQRController:
     """Gain-scheduled LQR SAS with task guidance (SB3 ``predict`` interface)."""
 
-    def __init__(self, task: str, estimator: str = "ekf", preset_name: str = "alsr_av",
-                 dt: float = 0.02) -> None:
+    def __init__(
+        self, task: str, estimator: str = "ekf", preset_name: str = "alsr_av", dt: float = 0.02
+    ) -> None:
         if estimator not in ("ekf", "none"):
             raise ValueError(f"estimator must be 'ekf' or 'none', got {estimator!r}")
         self.task = task
@@ -126,8 +127,9 @@ class LQRController:
         self.center, self.scale = _act_scaling(task, preset_name)
         self.dt = dt
         self.nominal_omega = preset(preset_name).rotor.nominal_speed
-        self.estimator = StateEstimator(task, self.sched, preset_name, dt) if estimator == "ekf" \
-            else None
+        self.estimator = (
+            StateEstimator(task, self.sched, preset_name, dt) if estimator == "ekf" else None
+        )
         self.name = "LQR + EKF" if estimator == "ekf" else "LQR (full state)"
         self._true_state: np.ndarray | None = None
         self.reset()
@@ -151,8 +153,8 @@ class LQRController:
     # ------------------------------------------------------------------ helpers
     def _unscale(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         y = obs[:N_OBS_Y] * _Y_SCALE + _Y_CENTER
-        act = obs[N_OBS_Y:N_OBS_Y + 7] * self.scale + self.center
-        feat = obs[N_OBS_Y + 7:]
+        act = obs[N_OBS_Y : N_OBS_Y + 7] * self.scale + self.center
+        feat = obs[N_OBS_Y + 7 :]
         return y, act, feat
 
     def _state(self, y: np.ndarray, act: np.ndarray) -> np.ndarray:
@@ -168,8 +170,9 @@ class LQRController:
             return np.asarray(self.estimator.kf.x).copy()
         return self.estimator.step(y, act)
 
-    def _references(self, x: np.ndarray, y: np.ndarray, feat: np.ndarray
-                    ) -> tuple[float, float, float, float, float]:
+    def _references(
+        self, x: np.ndarray, y: np.ndarray, feat: np.ndarray
+    ) -> tuple[float, float, float, float, float]:
         """(V_ref, h_ref, psi_ref, y_ref, omega_ref)."""
         h = -x[S.ZE]
         if self.task == "Stabilize":
@@ -194,8 +197,13 @@ class LQRController:
         return v_ref, h_ref, 0.0, 0.0, self.nominal_omega
 
     # -------------------------------------------------------------- interface
-    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
-                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+    def predict(
+        self,
+        obs: np.ndarray,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, Any]:
         obs = np.asarray(obs, dtype=float)
         if obs.ndim == 2:
             acts = [self.predict(o, None, None, deterministic)[0] for o in obs]
@@ -205,8 +213,7 @@ class LQRController:
         y, act, feat = self._unscale(obs)
         if not self._started:
             self._u_env_trim = act.copy()
-            self._psi_offset = None if self._true_state is None else \
-                self._true_state[S.PSI] - y[6]
+            self._psi_offset = None if self._true_state is None else self._true_state[S.PSI] - y[6]
         x = self._state(y, act)
         self._started = True
         v_ref, h_ref, psi_ref, y_ref, om_ref = self._references(x, y, feat)
@@ -234,4 +241,4 @@ class LQRController:
         return np.clip(action, -1.0, 1.0).astype(np.float32), state
 
 
-__all__ = ["FLARE_HEIGHT", "LQRController", "StateEstimator", "NZ"]
+__all__ = ["FLARE_HEIGHT", "NZ", "LQRController", "StateEstimator"]

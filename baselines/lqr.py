@@ -45,12 +45,48 @@ LANDING_GRID = (34.0, 38.0, 42.0, 46.0, 50.0, 55.0, 60.0)
 MAX_DEVIATION: dict[str, tuple[float, ...]] = {
     #            u    v    w    p         q         r         phi      theta    psi
     #            h     y_e    Omega
-    "Stabilize": (2.0, 3.0, 3.0, 10 * _DEG, 10 * _DEG, 10 * _DEG, 3 * _DEG, 3 * _DEG, 8 * _DEG,
-                  10.0, math.inf, 4.0),
-    "Recovery": (4.0, 3.0, 4.0, 10 * _DEG, 10 * _DEG, 10 * _DEG, 5 * _DEG, 8 * _DEG, math.inf,
-                 math.inf, math.inf, 3.0),
-    "Landing": (1.0, 3.0, 3.0, 10 * _DEG, 10 * _DEG, 10 * _DEG, 3 * _DEG, 3 * _DEG, 5 * _DEG,
-                1.0, 5.0, 4.0),
+    "Stabilize": (
+        2.0,
+        3.0,
+        3.0,
+        10 * _DEG,
+        10 * _DEG,
+        10 * _DEG,
+        3 * _DEG,
+        3 * _DEG,
+        8 * _DEG,
+        10.0,
+        math.inf,
+        4.0,
+    ),
+    "Recovery": (
+        4.0,
+        3.0,
+        4.0,
+        10 * _DEG,
+        10 * _DEG,
+        10 * _DEG,
+        5 * _DEG,
+        8 * _DEG,
+        math.inf,
+        math.inf,
+        math.inf,
+        3.0,
+    ),
+    "Landing": (
+        1.0,
+        3.0,
+        3.0,
+        10 * _DEG,
+        10 * _DEG,
+        10 * _DEG,
+        3 * _DEG,
+        3 * _DEG,
+        5 * _DEG,
+        1.0,
+        5.0,
+        4.0,
+    ),
 }
 # the largest acceptable command deviation: rudder, elevons, thrust, theta_0, A1, B1
 MAX_COMMAND = (15 * _DEG, 15 * _DEG, 15 * _DEG, 300.0, 2 * _DEG, 2 * _DEG, 2 * _DEG)
@@ -103,8 +139,7 @@ def dlqr(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray) -> np.ndarr
     return np.asarray(k)
 
 
-def design(params: AircraftParams, task: str, airspeed: float, dt: float = 0.02
-           ) -> DesignPoint:
+def design(params: AircraftParams, task: str, airspeed: float, dt: float = 0.02) -> DesignPoint:
     """Trim, linearise, discretise and solve the LQR at one airspeed."""
     gamma = -7 * _DEG if task == "Landing" else 0.0
     tr = trim(params, airspeed, gamma).raise_if_failed()
@@ -146,11 +181,15 @@ class GainSchedule:
         """(K (7, 19), x_trim (13,), u_trim (7,)) interpolated at ``airspeed`` (m/s)."""
         k, f = self._weights(airspeed)
         p0, p1 = self.points[k], self.points[k + 1]
-        return ((1 - f) * p0.K + f * p1.K, (1 - f) * p0.x_trim + f * p1.x_trim,
-                (1 - f) * p0.u_trim + f * p1.u_trim)
+        return (
+            (1 - f) * p0.K + f * p1.K,
+            (1 - f) * p0.x_trim + f * p1.x_trim,
+            (1 - f) * p0.u_trim + f * p1.u_trim,
+        )
 
-    def closed_loop_check(self, params: AircraftParams, airspeed: float
-                          ) -> tuple[np.ndarray, np.ndarray]:
+    def closed_loop_check(
+        self, params: AircraftParams, airspeed: float
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Open- and closed-loop discrete eigenvalues at any airspeed with the scheduled K."""
         d = design(params, self.task, airspeed, self.dt)
         k, _, _ = self.at(airspeed)
@@ -172,9 +211,20 @@ def closed_loop_modes(point: DesignPoint) -> Any:
     k_full = np.zeros((7, 13))
     k_full[:, _IDX] = k_z
     a_cl = lin.A - lin.B @ k_full
-    return modes(LinearModel(A=a_cl, B=lin.B, C=lin.C, D=lin.D, x0=lin.x0, u0=lin.u0,
-                             y0=lin.y0))
+    return modes(LinearModel(A=a_cl, B=lin.B, C=lin.C, D=lin.D, x0=lin.x0, u0=lin.u0, y0=lin.y0))
 
 
-__all__ = ["DESIGN_STATES", "GRID", "MAX_COMMAND", "MAX_DEVIATION", "C", "DesignPoint",
-           "GainSchedule", "closed_loop_modes", "design", "design_model", "dlqr", "schedule"]
+__all__ = [
+    "DESIGN_STATES",
+    "GRID",
+    "MAX_COMMAND",
+    "MAX_DEVIATION",
+    "C",
+    "DesignPoint",
+    "GainSchedule",
+    "closed_loop_modes",
+    "design",
+    "design_model",
+    "dlqr",
+    "schedule",
+]

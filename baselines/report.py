@@ -4,33 +4,37 @@
 
 Writes ``design.md`` (open- and closed-loop eigenvalues, damping and frequency of each
 named mode at each design speed, stability at intermediate speeds), ``poles.png``,
-``gains.png``, and ``evaluation.md`` / ``evaluation.csv`` / ``success.png`` (every task
-at every turbulence level, with and without the state estimator).
+``gains.png``, and ``evaluation.md`` / ``evaluation.csv`` / ``success_vs_turbulence.png``
+(every task at every turbulence level, with and without the state estimator).
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from agents.evaluate import evaluate, summarize
 from alsr_gym.envs import EVALUATION_LEVELS
 
-from .controller import LQRController
 from .lqr import _IDX, _SIGN, DESIGN_STATES, MAX_DEVIATION, NZ, DesignPoint, schedule
 
 TASKS = ("Stabilize", "Recovery", "Landing")
-_CHAR = {"phugoid": ("u", "theta"), "short_period": ("w", "q"), "dutch_roll": ("v", "r"),
-         "roll": ("p",), "spiral": ("phi",), "rotor_speed": ("Omega",),
-         "heading": ("psi",), "height": ("h",), "cross_track": ("y_e",)}
+_CHAR = {
+    "phugoid": ("u", "theta"),
+    "short_period": ("w", "q"),
+    "dutch_roll": ("v", "r"),
+    "roll": ("p",),
+    "spiral": ("phi",),
+    "rotor_speed": ("Omega",),
+    "heading": ("psi",),
+    "height": ("h",),
+    "cross_track": ("y_e",),
+}
 _OSC = {"phugoid", "short_period", "dutch_roll"}
 
 
@@ -76,20 +80,28 @@ def design_report(out: Path) -> dict[str, Any]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    lines = ["# LQR stability augmentation: design report", "",
-             "Designed from the model's own trim and linearisation (preset `alsr_av`, live "
-             "inflow), Bryson weights from `baselines.lqr.MAX_DEVIATION` / `MAX_COMMAND`, "
-             "`control.dlqr` on the exact zero-order-hold model at 50 Hz with the actuators. "
-             "Eigenvalues below are continuous-time (1/s), regulated states only, ideal "
-             "actuators for the naming; the stability column is the discrete closed loop "
-             "with the actuators (largest |z|, must be < 1).", ""]
+    lines = [
+        "# LQR stability augmentation: design report",
+        "",
+        "Designed from the model's own trim and linearisation (preset `alsr_av`, live "
+        "inflow), Bryson weights from `baselines.lqr.MAX_DEVIATION` / `MAX_COMMAND`, "
+        "`control.dlqr` on the exact zero-order-hold model at 50 Hz with the actuators. "
+        "Eigenvalues below are continuous-time (1/s), regulated states only, ideal "
+        "actuators for the naming; the stability column is the discrete closed loop "
+        "with the actuators (largest |z|, must be < 1).",
+        "",
+    ]
     result: dict[str, Any] = {}
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
     gfig, gaxes = plt.subplots(1, 3, figsize=(15, 4.2))
     for t_i, task in enumerate(TASKS):
         sched = schedule(task)
-        lines += [f"## {task}", "", "| V (m/s) | mode | open loop | closed loop |",
-                  "|---|---|---|---|"]
+        lines += [
+            f"## {task}",
+            "",
+            "| V (m/s) | mode | open loop | closed loop |",
+            "|---|---|---|---|",
+        ]
         for p in sched.points:
             ao, names = design_system(p, task, False)
             ac, _ = design_system(p, task, True)
@@ -101,13 +113,20 @@ def design_report(out: Path) -> dict[str, Any]:
             axes[t_i].plot(ev.real, ev.imag, "o", ms=3, color="C0")
             eo = np.linalg.eigvals(ao)
             axes[t_i].plot(eo.real, eo.imag, "x", ms=4, color="C3")
-            result.setdefault(task, []).append({
-                "airspeed": p.airspeed,
-                "open": {k: [v.real, v.imag] for k, v in ro.items()},
-                "closed": {k: [v.real, v.imag] for k, v in rc.items()}})
+            result.setdefault(task, []).append(
+                {
+                    "airspeed": p.airspeed,
+                    "open": {k: [v.real, v.imag] for k, v in ro.items()},
+                    "closed": {k: [v.real, v.imag] for k, v in rc.items()},
+                }
+            )
         # stability with the scheduled gains between and at the design speeds
-        lines += ["", "| V (m/s) | largest discrete |z| closed loop (regulated states) | "
-                  "slowest closed-loop real part (1/s) |", "|---|---|---|"]
+        lines += [
+            "",
+            "| V (m/s) | largest discrete |z| closed loop (regulated states) | "
+            "slowest closed-loop real part (1/s) |",
+            "|---|---|---|",
+        ]
         keep = [i for i, v in enumerate(MAX_DEVIATION[task]) if math.isfinite(v)]
         keep += list(range(NZ, NZ + 7))
         speeds = np.arange(sched.speeds[0], sched.speeds[-1] + 1e-9, 2.5)
@@ -134,8 +153,13 @@ def design_report(out: Path) -> dict[str, Any]:
         for j in top:
             ci, si = divmod(int(j), NZ + 7)
             sname = DESIGN_STATES[si] if si < NZ else f"act{si - NZ}"
-            gaxes[t_i].plot(sched.speeds, flat[:, j], "o-", ms=3,
-                            label=f"{['rud', 'eL', 'eR', 'T', 'th0', 'A1', 'B1'][ci]}/{sname}")
+            gaxes[t_i].plot(
+                sched.speeds,
+                flat[:, j],
+                "o-",
+                ms=3,
+                label=f"{['rud', 'eL', 'eR', 'T', 'th0', 'A1', 'B1'][ci]}/{sname}",
+            )
         gaxes[t_i].set_title(f"{task}: largest gains")
         gaxes[t_i].set_xlabel("airspeed (m/s)")
         gaxes[t_i].legend(fontsize=6)
@@ -152,8 +176,9 @@ def design_report(out: Path) -> dict[str, Any]:
     return result
 
 
-def _regulated_closed_loop(sched: Any, params: Any, v: float, keep: list[int]
-                           ) -> tuple[np.ndarray, np.ndarray]:
+def _regulated_closed_loop(
+    sched: Any, params: Any, v: float, keep: list[int]
+) -> tuple[np.ndarray, np.ndarray]:
     from .lqr import design
 
     d = design(params, sched.task, v, sched.dt)
@@ -162,75 +187,19 @@ def _regulated_closed_loop(sched: Any, params: Any, v: float, keep: list[int]
     return np.linalg.eigvals(d.A_d[np.ix_(keep, keep)]), np.linalg.eigvals(acl)
 
 
-def evaluation_report(out: Path, cases: int, levels: tuple[str, ...] = EVALUATION_LEVELS,
-                      tasks: tuple[str, ...] = TASKS) -> list[dict[str, Any]]:
-    import matplotlib
+def evaluation_report(
+    out: Path,
+    cases: int,
+    levels: tuple[str, ...] = EVALUATION_LEVELS,
+    tasks: tuple[str, ...] = TASKS,
+) -> list[dict[str, Any]]:
+    """Both LQR variants on every task and level: ``evaluation.md``, ``.csv`` and
+    ``success_vs_turbulence.png`` (the same runner and tables as :mod:`agents.compare`)."""
+    from agents.compare import compare, plots
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    rows = []
-    for task in tasks:
-        for est in ("none", "ekf"):
-            ctrl = LQRController(task, est)
-            for level in levels:
-                t0 = time.perf_counter()
-                res = evaluate(ctrl, task, level, cases)
-                s = summarize(res)
-                row = {"task": task, "controller": ctrl.name, "turbulence": level,
-                       "n": s.n, "success": s.success, "ci_low": s.success_ci[0],
-                       "ci_high": s.success_ci[1], "seconds": time.perf_counter() - t0}
-                for key, (mean, half) in s.metrics.items():
-                    row[key] = mean
-                    row[key + "_ci"] = half
-                rows.append(row)
-                print(f"{task:9s} {ctrl.name:17s} {level:8s} success {s.success:6.1%} "
-                      f"[{s.success_ci[0]:.2f}, {s.success_ci[1]:.2f}] "
-                      f"({row['seconds']:.0f} s)", flush=True)
-    keys: list[str] = []
-    for r in rows:
-        keys += [k for k in r if k not in keys]
-    with open(out / "evaluation.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys)
-        w.writeheader()
-        w.writerows(rows)
-    md = ["# LQR on the fixed evaluation sets", "",
-          f"{cases} cases per task and level (evaluation set v0); success with its 95 % "
-          "Wilson interval; other metrics are means with 95 % half-widths.", "",
-          "| task | controller | turbulence | success | altitude loss (m) | min rotor speed "
-          "(rad/s) | task metric | control effort |", "|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        if r["task"] == "Stabilize":
-            tm = f"rms error {r.get('rms_error', math.nan):.3f}"
-        elif r["task"] == "Recovery":
-            tm = f"time to recover {r.get('time_to_recover', math.nan):.2f} s"
-        else:
-            tm = (f"sink {r.get('touchdown_sink_rate', math.nan):.2f} m/s, "
-                  f"{r.get('distance_from_mark', math.nan):.1f} m from mark, "
-                  f"{r.get('touchdown_ground_speed', math.nan):.1f} m/s ground speed")
-        md.append(f"| {r['task']} | {r['controller']} | {r['turbulence']} | "
-                  f"{100 * r['success']:.0f} % [{100 * r['ci_low']:.0f}, "
-                  f"{100 * r['ci_high']:.0f}] | {r['altitude_loss']:.1f} | "
-                  f"{r['min_rotor_speed']:.1f} | {tm} | {r['control_effort']:.3f} |")
-    (out / "evaluation.md").write_text("\n".join(md) + "\n")
-    fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.8), squeeze=False)
-    for ax, task in zip(axes[0], tasks, strict=True):
-        for name in ("LQR (full state)", "LQR + EKF"):
-            sel = [r for r in rows if r["task"] == task and r["controller"] == name]
-            x = np.arange(len(sel))
-            ax.errorbar(x, [r["success"] for r in sel],
-                        yerr=[[r["success"] - r["ci_low"] for r in sel],
-                              [r["ci_high"] - r["success"] for r in sel]],
-                        marker="o", capsize=3, label=name)
-            ax.set_xticks(x, [r["turbulence"] for r in sel])
-        ax.set_ylim(-0.05, 1.05)
-        ax.set_title(task)
-        ax.set_ylabel("success rate")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "success.png", dpi=110)
-    plt.close(fig)
+    kinds = ("lqr", "lqr_ekf")
+    rows = compare(out, tasks, levels, cases, kinds, Path("checkpoints"), stem="evaluation")
+    plots(out, rows, tasks, levels, kinds, Path("checkpoints"), histories=False)
     return rows
 
 

@@ -7,14 +7,15 @@ import pytest
 
 pytest.importorskip("control")
 
-from agents.evaluate import evaluate, summarize  # noqa: E402
-from alsr_gym.params import alsr_av  # noqa: E402
-from baselines import LQRController, dlqr, schedule  # noqa: E402
-from baselines.lqr import MAX_DEVIATION, NZ  # noqa: E402
+from agents.evaluate import evaluate, summarize
+from alsr_gym.params import alsr_av
+from baselines import LQRController, dlqr, schedule
+from baselines.lqr import MAX_DEVIATION, NZ
 
 
-@pytest.mark.parametrize(("a", "b", "q", "r"), [(1.02, 0.5, 2.0, 0.3), (0.9, -1.0, 1.0, 1.0),
-                                                (1.0, 0.02, 1.0, 4.0)])
+@pytest.mark.parametrize(
+    ("a", "b", "q", "r"), [(1.02, 0.5, 2.0, 0.3), (0.9, -1.0, 1.0, 1.0), (1.0, 0.02, 1.0, 4.0)]
+)
 def test_dlqr_matches_the_scalar_closed_form(a: float, b: float, q: float, r: float) -> None:
     # P = q + a^2 P - (a b P)^2 / (r + b^2 P)  <=>  b^2 P^2 + (r (1 - a^2) - q b^2) P - q r = 0
     c1 = r * (1 - a**2) - q * b**2
@@ -40,16 +41,21 @@ def test_closed_loop_stable_at_and_between_the_design_points(task: str) -> None:
     keep += list(range(NZ, NZ + 7))
     params = alsr_av()
     speeds = list(sched.speeds) + [
-        float(0.5 * (a + b)) for a, b in zip(sched.speeds[:-1], sched.speeds[1:], strict=True)]
+        float(0.5 * (a + b)) for a, b in zip(sched.speeds[:-1], sched.speeds[1:], strict=True)
+    ]
     for v in speeds:
         open_loop, closed = sched.closed_loop_check(params, v)
         closed_reg = np.linalg.eigvals(
             (lambda d, k: (d.A_d - d.B_d @ k)[np.ix_(keep, keep)])(
-                *_design_and_gain(sched, params, v)))
+                *_design_and_gain(sched, params, v)
+            )
+        )
         assert np.abs(closed_reg).max() < 0.9999, f"{task} at {v} m/s"
         assert len(closed) == len(open_loop)
     # in level flight the open loop is unstable (the spiral): the design has work to do
-    assert task == "Landing" or any(np.abs(sched.closed_loop_check(params, v)[0]).max() > 1.0 for v in sched.speeds)
+    assert task == "Landing" or any(
+        np.abs(sched.closed_loop_check(params, v)[0]).max() > 1.0 for v in sched.speeds
+    )
 
 
 def _design_and_gain(sched, params, v):  # type: ignore[no-untyped-def]

@@ -57,8 +57,23 @@ def breakdown(n: int = 4096) -> None:
         env.reset(seed=0)
         b = env.batch
         a = np.zeros((n, 7))
-        args = (a, b.x, b.act, b.ep, b.mem, b.keys, b.pv, b.cfg, b.obs, b.reward, b.terms,
-                b.terminated, b.reason, b.success, b.scratch)
+        args = (
+            a,
+            b.x,
+            b.act,
+            b.ep,
+            b.mem,
+            b.keys,
+            b.pv,
+            b.cfg,
+            b.obs,
+            b.reward,
+            b.terms,
+            b.terminated,
+            b.reason,
+            b.success,
+            b.scratch,
+        )
         core.step_batch(*args)
         best = np.inf
         for _ in range(5):
@@ -77,9 +92,11 @@ def breakdown(n: int = 4096) -> None:
         kernel.rk4_batch(x, u, w, b.pv[0], 0.02, 1, out)
         best = min(best, time.perf_counter() - t0)
     rk4 = best / n * 1e9
-    print(f"per env-step, one core: RK4 (4 model evaluations) {rk4:.0f} ns; + actuators, "
-          f"task, observation {quiet - rk4:.0f} ns; + light turbulence and sensor noise "
-          f"{full - quiet:.0f} ns; total {full:.0f} ns")
+    print(
+        f"per env-step, one core: RK4 (4 model evaluations) {rk4:.0f} ns; + actuators, "
+        f"task, observation {quiet - rk4:.0f} ns; + light turbulence and sensor noise "
+        f"{full - quiet:.0f} ns; total {full:.0f} ns"
+    )
 
 
 def main() -> None:

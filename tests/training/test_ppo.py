@@ -10,9 +10,9 @@ import pytest
 
 pytest.importorskip("stable_baselines3")
 
-from agents.config import CONFIGS  # noqa: E402
-from agents.evaluate import RandomPolicy, evaluate, summarize  # noqa: E402
-from agents.ppo import PPOPolicy, train  # noqa: E402
+from agents.config import CONFIGS
+from agents.evaluate import RandomPolicy, evaluate, summarize
+from agents.ppo import PPOPolicy, train
 
 ROOT = Path(__file__).resolve().parents[2]
 CHECKPOINTS = ROOT / "checkpoints"
@@ -21,9 +21,15 @@ CHECKPOINTS = ROOT / "checkpoints"
 @pytest.mark.training
 def test_short_ppo_run_beats_random(tmp_path: Path) -> None:
     """60k steps on Stabilize (about a minute here) already beat uniform random actions."""
-    cfg = dataclasses.replace(CONFIGS["Stabilize"], n_envs=16, n_steps=256, batch_size=1024,
-                              eval_freq=10**9, eval_cases=2,
-                              env_kwargs={"turbulence": "light"})
+    cfg = dataclasses.replace(
+        CONFIGS["Stabilize"],
+        n_envs=16,
+        n_steps=256,
+        batch_size=1024,
+        eval_freq=10**9,
+        eval_cases=2,
+        env_kwargs={"turbulence": "light"},
+    )
     meta = train(cfg, seed=1, out=tmp_path, timesteps=60_000, progress_bar=False)
     assert meta["timesteps"] >= 60_000
     assert (tmp_path / "model.zip").exists() and (tmp_path / "vecnormalize.pkl").exists()
@@ -31,8 +37,9 @@ def test_short_ppo_run_beats_random(tmp_path: Path) -> None:
     rnd = summarize(evaluate(RandomPolicy(seed=0), "Stabilize", "light", 4))
     assert ppo.metrics["return"][0] > rnd.metrics["return"][0] + 50.0
     # resume continues the step count from the checkpoint
-    meta2 = train(cfg, seed=1, out=tmp_path / "resumed", resume=tmp_path, timesteps=8192,
-                  progress_bar=False)
+    meta2 = train(
+        cfg, seed=1, out=tmp_path / "resumed", resume=tmp_path, timesteps=8192, progress_bar=False
+    )
     assert meta2["timesteps"] >= meta["timesteps"] + 8192
 
 
