@@ -62,14 +62,12 @@ def main() -> None:
         return VecMonitor(DummyVecEnv([lambda: gym.make("ALSR/Stabilize-v0") for _ in range(n)]))
 
     print(f"PPO (Stabilize config, {n} envs, torch 1 thread), env-steps/s:")
-    print(
-        f"  batched AutogyroSB3VecEnv : {run(AutogyroSB3VecEnv('Stabilize', n), args.steps):10,.0f}"
-    )
+    batched = AutogyroSB3VecEnv("Stabilize", n)
+    print(f"  batched AutogyroSB3VecEnv : {run(batched, args.steps):10,.0f}")
     print(f"  DummyVecEnv of gym.make   : {run(dummy(), args.steps):10,.0f}")
     print("env stepping alone (zero actions), env-steps/s:")
-    print(
-        f"  batched AutogyroSB3VecEnv : {collect(AutogyroSB3VecEnv('Stabilize', n), args.steps):10,.0f}"
-    )
+    batched = AutogyroSB3VecEnv("Stabilize", n)
+    print(f"  batched AutogyroSB3VecEnv : {collect(batched, args.steps):10,.0f}")
     print(f"  DummyVecEnv of gym.make   : {collect(dummy(), args.steps):10,.0f}")
 
 
