@@ -137,6 +137,7 @@ class RotorParams:
         _check_range(self, "shaft_tilt", -0.5, 0.5)
         _check_range(self, "max_advance_ratio", 0.05, 1.2)
         _check_range(self, "induced_power_factor", 0.8, 2.5)
+        _check_range(self, "valid_advance_ratio", 0.1, 1.0)
         if self.chord * self.n_blades >= math.pi * self.radius:
             raise ValueError("RotorParams.chord: solidity must be below 1")
 
