@@ -55,7 +55,7 @@ def _act_scaling(task: str, preset_name: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 class StateEstimator:
-    """EKF on the nonlinear model (13 states), measuring y (13) from the sensors."""
+    """EKF on the nonlinear model (13 states), measuring y (13) and the sink rate."""
 
     def __init__(self, task: str, sched: GainSchedule, preset_name: str, dt: float) -> None:
         from filterpy.kalman import ExtendedKalmanFilter
@@ -63,9 +63,9 @@ class StateEstimator:
         self.params = preset(preset_name)
         self.sched = sched
         self.dt = dt
-        self.kf = ExtendedKalmanFilter(dim_x=13, dim_z=13)
-        std = envbatch._NOISE_STD[:13]
-        bias = envbatch._BIAS_STD[:13]
+        self.kf = ExtendedKalmanFilter(dim_x=13, dim_z=14)
+        std = envbatch._NOISE_STD[:14]
+        bias = envbatch._BIAS_STD[:14]
         self.kf.R = np.diag(std**2 + bias**2)
         acc = np.array([1.5, 1.5, 1.5, 0.3, 0.3, 0.3, 0.05, 0.05, 0.05, 0.01, 0.01, 0.01, 2.0])
         self.kf.Q = np.diag((acc * dt) ** 2)
@@ -95,18 +95,31 @@ class StateEstimator:
         from scipy.linalg import expm
 
         self._a = expm(m)[:13, :13]
-        self._h = lin.C
+        # the sink rate vd = -s_th u + s_ph c_th v + c_ph c_th w (NED down velocity)
+        sph, cph = math.sin(x[S.PHI]), math.cos(x[S.PHI])
+        sth, cth = math.sin(x[S.THETA]), math.cos(x[S.THETA])
+        row = np.zeros(13)
+        row[S.U], row[S.V], row[S.W] = -sth, sph * cth, cph * cth
+        row[S.PHI] = cph * cth * x[S.V] - sph * cth * x[S.W]
+        row[S.THETA] = -cth * x[S.U] - sph * sth * x[S.V] - cph * sth * x[S.W]
+        self._h = np.vstack([lin.C, row])
+
+    @staticmethod
+    def _sink(x: np.ndarray) -> float:
+        sph, cph = math.sin(x[S.PHI]), math.cos(x[S.PHI])
+        sth, cth = math.sin(x[S.THETA]), math.cos(x[S.THETA])
+        return -sth * x[S.U] + sph * cth * x[S.V] + cph * cth * x[S.W]
 
     def step(self, y: np.ndarray, u_applied: np.ndarray) -> np.ndarray:
-        """Predict with the controls held over the last step, then update with y."""
+        """Predict with the controls held over the last step, then update with y (14,)."""
         kf = self.kf
         if self._count % 10 == 0:
             self._jacobians(kf.x, u_applied)
         self._count += 1
         kf.x = rk4_step(kf.x, u_applied, self.params, self.dt)
         kf.P = self._a @ kf.P @ self._a.T + kf.Q
-        z = y.copy()
-        hx = outputs(kf.x, u_applied, self.params)
+        z = y[:14].copy()
+        hx = np.append(outputs(kf.x, u_applied, self.params), self._sink(kf.x))
         # wrap the heading and bank innovations
         for k in (6, 8):
             z[k] = hx[k] + (z[k] - hx[k] + math.pi) % (2 * math.pi) - math.pi
@@ -155,7 +168,10 @@ class LQRController:
         y = obs[:N_OBS_Y] * _Y_SCALE + _Y_CENTER
         act = obs[N_OBS_Y : N_OBS_Y + 7] * self.scale + self.center
         feat = obs[N_OBS_Y + 7 :]
-        return y, act, feat
+        # the measured sink rate sits among the task features (see the env docs)
+        sink = {"Stabilize": feat[5] * 10.0, "Recovery": feat[3] * 20.0,
+                "Landing": feat[3] * 5.0}[self.task]
+        return np.append(y, sink), act, feat
 
     def _state(self, y: np.ndarray, act: np.ndarray) -> np.ndarray:
         if self.estimator is None:
