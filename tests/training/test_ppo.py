@@ -60,3 +60,17 @@ def test_shipped_checkpoint_reproduces_its_metrics(name: str, entry: dict) -> No
     assert abs(s.success * s.n - entry["success"] * entry["cases"]) <= 1
     assert s.metrics["return"][0] == pytest.approx(entry["return"], rel=0.02, abs=1.0)
     assert np.isfinite(s.metrics["return"][1])
+
+
+@pytest.mark.training
+def test_fixed_seed_reproduces_the_run(tmp_path: Path) -> None:
+    import torch
+    from stable_baselines3 import PPO
+
+    cfg = dataclasses.replace(CONFIGS["Recovery"], n_envs=8, n_steps=128, batch_size=512,
+                              n_epochs=2, eval_freq=10**9, eval_cases=1)
+    for name in ("a", "b"):
+        train(cfg, seed=3, out=tmp_path / name, timesteps=2048, progress_bar=False)
+    pa = PPO.load(tmp_path / "a" / "model.zip").policy.state_dict()
+    pb = PPO.load(tmp_path / "b" / "model.zip").policy.state_dict()
+    assert all(torch.equal(pa[k], pb[k]) for k in pa)
