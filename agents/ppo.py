@@ -95,7 +95,10 @@ class PPOPolicy:
         model = PPO.load(sub / "model.zip", device="cpu")
         with open(sub / "vecnormalize.pkl", "rb") as f:
             vn = pickle.load(f)
-        cfg = json.loads((folder / "config.json").read_text())["config"]
+        # checkpoints and best/ live inside the run folder, next to its config.json
+        cfg_path = next(p / "config.json" for p in (folder, *folder.parents)
+                        if (p / "config.json").exists())
+        cfg = json.loads(cfg_path.read_text())["config"]
         scale = cfg["residual_scale"] if cfg.get("residual") else None
         return cls(model, vn.obs_rms, vn.clip_obs, vn.epsilon, scale, cfg["task"])
 
