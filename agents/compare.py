@@ -169,8 +169,8 @@ def plots(
                 x,
                 [r["success"] for r in sel],
                 yerr=[
-                    [r["success"] - r["ci_low"] for r in sel],
-                    [r["ci_high"] - r["success"] for r in sel],
+                    [max(0.0, r["success"] - r["ci_low"]) for r in sel],
+                    [max(0.0, r["ci_high"] - r["success"]) for r in sel],
                 ],
                 marker="o",
                 capsize=3,
