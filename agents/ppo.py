@@ -239,6 +239,7 @@ def train(
         with open(curve_path, "w", newline="") as f:
             csv.writer(f).writerow(["timesteps", "wall_s", "eval_success", "eval_return"])
     evaluator = FixedSetEval()
+    start_steps = int(model.num_timesteps)
     interrupted = False
     try:
         model.learn(
@@ -260,7 +261,7 @@ def train(
             "timesteps": int(model.num_timesteps),
             "wall_clock_s": round(wall, 1),
             "interrupted": interrupted,
-            "env_steps_per_s": round(model.num_timesteps / max(wall, 1e-9), 1),
+            "env_steps_per_s": round((model.num_timesteps - start_steps) / max(wall, 1e-9), 1),
         }
     )
     (out / "config.json").write_text(json.dumps(meta, indent=1))
