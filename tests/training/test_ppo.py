@@ -20,21 +20,23 @@ CHECKPOINTS = ROOT / "checkpoints"
 
 @pytest.mark.training
 def test_short_ppo_run_beats_random(tmp_path: Path) -> None:
-    """60k steps on Stabilize (about a minute here) already beat uniform random actions."""
+    """250k steps on Stabilize (about 20 s here) clearly beat uniform random actions."""
     cfg = dataclasses.replace(
         CONFIGS["Stabilize"],
-        n_envs=16,
+        n_envs=32,
         n_steps=256,
-        batch_size=1024,
+        batch_size=2048,
         eval_freq=10**9,
         eval_cases=2,
         env_kwargs={"turbulence": "light"},
     )
-    meta = train(cfg, seed=1, out=tmp_path, timesteps=60_000, progress_bar=False)
-    assert meta["timesteps"] >= 60_000
+    meta = train(cfg, seed=1, out=tmp_path, timesteps=250_000, progress_bar=False)
+    assert meta["timesteps"] >= 250_000
     assert (tmp_path / "model.zip").exists() and (tmp_path / "vecnormalize.pkl").exists()
-    ppo = summarize(evaluate(PPOPolicy.load(tmp_path), "Stabilize", "light", 4))
-    rnd = summarize(evaluate(RandomPolicy(seed=0), "Stabilize", "light", 4))
+    ppo = summarize(evaluate(PPOPolicy.load(tmp_path), "Stabilize", "light", 8))
+    rnd = summarize(evaluate(RandomPolicy(seed=0), "Stabilize", "light", 8))
+    # measured: PPO 6/8 successes, return -208; random 0/8, return -393
+    assert ppo.success >= rnd.success + 0.25
     assert ppo.metrics["return"][0] > rnd.metrics["return"][0] + 50.0
     # resume continues the step count from the checkpoint
     meta2 = train(
