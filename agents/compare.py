@@ -102,6 +102,14 @@ def compare(
                     f"({time.perf_counter() - t0:.0f} s)",
                     flush=True,
                 )
+    write_tables(out, rows, tasks, levels, kinds, cases, stem)
+    return rows
+
+
+def write_tables(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
+                 levels: tuple[str, ...], kinds: tuple[str, ...], cases: int,
+                 stem: str = "comparison") -> None:
+    """Write ``stem``.csv and ``stem``.md from evaluation rows."""
     keys: list[str] = []
     for r in rows:
         keys += [k for k in r if k not in keys]
@@ -139,7 +147,7 @@ def compare(
             md.append(f"| {name} | " + " | ".join(cells) + f" | {_task_metric(task, ref)} |")
         md.append("")
     (out / f"{stem}.md").write_text("\n".join(md) + "\n")
-    return rows
+
 
 
 def plots(
@@ -229,6 +237,16 @@ def plots(
         fig.savefig(out / f"time_histories_{task.lower()}.png", dpi=100)
         plt.close(fig)
 
+    learning_curves(out, tasks, checkpoints)
+
+
+def learning_curves(out: Path, tasks: tuple[str, ...], checkpoints: Path) -> None:
+    """Success on the fixed cases during training, from the checkpoints' curves."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(7, 4))
     for task in tasks:
         for prefix in ("ppo", "residual"):
@@ -252,6 +270,26 @@ def plots(
     plt.close(fig)
 
 
+def merge(out: Path, parts: list[Path], cases: int, checkpoints: Path) -> None:
+    """Combine comparison folders (e.g. one per task, run in parallel) into ``out``."""
+    import shutil
+
+    rows: list[dict[str, Any]] = []
+    for part in parts:
+        for r in csv.DictReader(open(part / "comparison.csv")):
+            rows.append({k: (float(v) if k not in ("task", "controller", "kind", "turbulence")
+                             and v not in ("",) else v) for k, v in r.items()})
+        for png in part.glob("time_histories_*.png"):
+            if part != out:
+                shutil.copy2(png, out / png.name)
+    tasks = tuple(t for t in TASKS if any(r["task"] == t for r in rows))
+    levels = tuple(lv for lv in EVALUATION_LEVELS if any(r["turbulence"] == lv for r in rows))
+    kinds = tuple(k for k in CONTROLLERS if any(r["kind"] == k for r in rows))
+    write_tables(out, rows, tasks, levels, kinds, cases)
+    plots(out, rows, tasks, levels, kinds, checkpoints, histories=False)
+    learning_curves(out, tasks, checkpoints)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", default="results/comparison")
@@ -263,9 +301,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--controllers", nargs="+", default=list(CONTROLLERS), choices=CONTROLLERS)
     p.add_argument("--checkpoints", default="checkpoints")
     p.add_argument("--no-plots", action="store_true")
+    p.add_argument("--merge", nargs="+", default=None, metavar="DIR",
+                   help="combine finished comparison folders into --out instead of running")
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.merge:
+        merge(out, [Path(d) for d in args.merge], args.cases, Path(args.checkpoints))
+        print(f"wrote {out / 'comparison.md'}")
+        return 0
     t0 = time.perf_counter()
     rows = compare(
         out,
