@@ -1,6 +1,12 @@
 """Classical baselines: the LQR stability augmentation system and its state estimator."""
 
-from .controller import LQRController
-from .lqr import GainSchedule, design, dlqr, schedule
+import os
+
+# 13x13 matrices: a threaded BLAS only adds contention (see agents/__init__.py)
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+from .controller import LQRController  # noqa: E402
+from .lqr import GainSchedule, design, dlqr, schedule  # noqa: E402
 
 __all__ = ["GainSchedule", "LQRController", "design", "dlqr", "schedule"]
