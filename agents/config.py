@@ -74,7 +74,10 @@ CONFIGS: dict[str, PPOConfig] = {
     "Recovery": PPOConfig(
         "Recovery", total_timesteps=4_000_000, env_kwargs={"turbulence": "random"}
     ),
+    # v1: long horizon (gamma 0.999, lambda 0.98, 1024-step rollouts) with the graded
+    # touchdown score; v0 (gamma 0.995) learned to fly but never to land
     "Landing": PPOConfig(
-        "Landing", total_timesteps=6_000_000, gamma=0.995, env_kwargs={"turbulence": "random"}
+        "Landing", version="v1", total_timesteps=6_000_000, gamma=0.999, gae_lambda=0.98,
+        n_steps=1024, batch_size=8192, env_kwargs={"turbulence": "random"}
     ),
 }

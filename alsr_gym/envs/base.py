@@ -249,8 +249,9 @@ class LandingEnv(AutogyroEnv):
     Rewards
     -------
     progress 1.0 (metres closed on the mark / 10); glide_path 0.2; attitude 0.2;
-    rotor_band 0.2; sink_rate 0.2 (above 4 m/s); terminal 100 x (touchdown score, or -1 on a
-    crash or hard landing); effort 0.05.
+    rotor_band 0.2; sink_rate 0.2 (above 4 m/s); terminal 100 x (1 for a successful
+    touchdown; otherwise 0.5 - 0.4 min(sink/3.5, 1) - 0.6 min(distance/100 m, 1)
+    - 0.4 min((ground speed - 30)+/20, 1); -1 on a crash or hard landing); effort 0.05.
 
     Starting State
     --------------

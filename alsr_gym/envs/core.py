@@ -386,9 +386,17 @@ def _task_terms(
                 reason = Reason.TOUCHDOWN
                 ok = vd <= 2.5 and gspeed <= 30.0 and dist <= 50.0 and abs(x[9]) <= 10 * deg
                 success = ok
-                terms[6] = (
-                    (1.0 if ok else 0.3) - min(vd / 3.5, 1.0) * 0.5 - min(dist / 100.0, 1.0) * 0.2
-                )
+                # graded touchdown score: full marks for a success, otherwise credit for
+                # what was achieved (sink rate, distance from the mark, ground speed)
+                if ok:
+                    terms[6] = 1.0
+                else:
+                    terms[6] = (
+                        0.5
+                        - 0.4 * min(vd / 3.5, 1.0)
+                        - 0.6 * min(dist / 100.0, 1.0)
+                        - 0.4 * min(max(gspeed - 30.0, 0.0) / 20.0, 1.0)
+                    )
     return reason, success
 
 
