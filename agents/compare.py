@@ -51,6 +51,8 @@ def make_controller(kind: str, task: str, checkpoints: Path) -> Any | None:
 def _task_metric(task: str, r: dict[str, Any]) -> str:
     if task == "Stabilize":
         return f"rms error {r.get('rms_error', math.nan):.3f}"
+    if task == "Recovery" and not math.isfinite(r.get("time_to_recover", math.nan)):
+        return f"no recovery, altitude loss {r.get('altitude_loss', math.nan):.1f} m"
     if task == "Recovery":
         return (
             f"time to recover {r.get('time_to_recover', math.nan):.2f} s, altitude loss "
