@@ -24,14 +24,16 @@ import math
 from typing import Any
 
 import numpy as np
+from scipy.linalg import expm
 
+from alsr_gym.analysis import linearize
 from alsr_gym.dynamics import StateIdx as S
 from alsr_gym.dynamics import outputs, rk4_step
 from alsr_gym.envs import batch as envbatch
-from alsr_gym.envs.core import _Y_CENTER, _Y_SCALE, N_OBS_Y
+from alsr_gym.envs.core import _Y_CENTER, _Y_SCALE, N_OBS_Y, ned_velocity
 from alsr_gym.params import preset
 
-from .lqr import _IDX, _SIGN, NZ, GainSchedule, schedule
+from .lqr import _IDX, _SIGN, NZ, schedule
 
 _DEG = math.pi / 180.0
 # landing guidance, tuned on 30 cases of the moderate-turbulence set with the full-state
@@ -57,11 +59,10 @@ def _act_scaling(task: str, preset_name: str) -> tuple[np.ndarray, np.ndarray]:
 class StateEstimator:
     """EKF on the nonlinear model (13 states), measuring y (13) and the sink rate."""
 
-    def __init__(self, task: str, sched: GainSchedule, preset_name: str, dt: float) -> None:
+    def __init__(self, preset_name: str, dt: float) -> None:
         from filterpy.kalman import ExtendedKalmanFilter
 
         self.params = preset(preset_name)
-        self.sched = sched
         self.dt = dt
         self.kf = ExtendedKalmanFilter(dim_x=13, dim_z=14)
         std = envbatch._NOISE_STD[:14]
@@ -87,14 +88,8 @@ class StateEstimator:
         self._count = 0
 
     def _jacobians(self, x: np.ndarray, u: np.ndarray) -> None:
-        from alsr_gym.analysis import linearize
-
         lin = linearize(x, u, self.params)
-        m = np.zeros((20, 20))
-        m[:13, :13] = lin.A * self.dt
-        from scipy.linalg import expm
-
-        self._a = expm(m)[:13, :13]
+        self._a = expm(lin.A * self.dt)
         # the sink rate vd = -s_th u + s_ph c_th v + c_ph c_th w (NED down velocity)
         sph, cph = math.sin(x[S.PHI]), math.cos(x[S.PHI])
         sth, cth = math.sin(x[S.THETA]), math.cos(x[S.THETA])
@@ -103,12 +98,6 @@ class StateEstimator:
         row[S.PHI] = cph * cth * x[S.V] - sph * cth * x[S.W]
         row[S.THETA] = -cth * x[S.U] - sph * sth * x[S.V] - cph * sth * x[S.W]
         self._h = np.vstack([lin.C, row])
-
-    @staticmethod
-    def _sink(x: np.ndarray) -> float:
-        sph, cph = math.sin(x[S.PHI]), math.cos(x[S.PHI])
-        sth, cth = math.sin(x[S.THETA]), math.cos(x[S.THETA])
-        return -sth * x[S.U] + sph * cth * x[S.V] + cph * cth * x[S.W]
 
     def step(self, y: np.ndarray, u_applied: np.ndarray) -> np.ndarray:
         """Predict with the controls held over the last step, then update with y (14,)."""
@@ -119,7 +108,7 @@ class StateEstimator:
         kf.x = rk4_step(kf.x, u_applied, self.params, self.dt)
         kf.P = self._a @ kf.P @ self._a.T + kf.Q
         z = y[:14].copy()
-        hx = np.append(outputs(kf.x, u_applied, self.params), self._sink(kf.x))
+        hx = np.append(outputs(kf.x, u_applied, self.params), ned_velocity(kf.x)[2])
         # wrap the heading and bank innovations
         for k in (6, 8):
             z[k] = hx[k] + (z[k] - hx[k] + math.pi) % (2 * math.pi) - math.pi
@@ -141,7 +130,7 @@ class LQRController:
         self.dt = dt
         self.nominal_omega = preset(preset_name).rotor.nominal_speed
         self.estimator = (
-            StateEstimator(task, self.sched, preset_name, dt) if estimator == "ekf" else None
+            StateEstimator(preset_name, dt) if estimator == "ekf" else None
         )
         self.name = "LQR + EKF" if estimator == "ekf" else "LQR (full state)"
         self._true_state: np.ndarray | None = None
@@ -155,7 +144,6 @@ class LQRController:
         self._started = False
         self._u_env_trim: np.ndarray | None = None
         self._last_act: np.ndarray | None = None
-        self._h_ref: float | None = None
         self._flaring = False
         self._true_state = None
 

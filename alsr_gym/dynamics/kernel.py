@@ -89,6 +89,37 @@ def _cross(
 
 
 @nb.njit(cache=True)
+def dcm(phi: float, theta: float, psi: float) -> tuple[float, float, float, float, float,
+                                                      float, float, float, float]:
+    """Direction cosines body <- NED (3-2-1 Euler angles), row by row: c11 .. c33."""
+    sph, cph = math.sin(phi), math.cos(phi)
+    sth, cth = math.sin(theta), math.cos(theta)
+    sps, cps = math.sin(psi), math.cos(psi)
+    return (cth * cps, cth * sps, -sth,
+            sph * sth * cps - cph * sps, sph * sth * sps + cph * cps, sph * cth,
+            cph * sth * cps + sph * sps, cph * sth * sps - sph * cps, cph * cth)
+
+
+@nb.njit(cache=True)
+def air_velocity(u: float, v: float, w: float, c11: float, c12: float, c13: float, c21: float,
+                 c22: float, c23: float, c31: float, c32: float, c33: float,
+                 wind: np.ndarray) -> tuple[float, float, float]:
+    """Body-axis velocity relative to the air: (u, v, w) - C_bn wind_ned, m/s."""
+    wn, we, wd = wind[0], wind[1], wind[2]
+    return (u - (c11 * wn + c12 * we + c13 * wd),
+            v - (c21 * wn + c22 * we + c23 * wd),
+            w - (c31 * wn + c32 * we + c33 * wd))
+
+
+@nb.njit(cache=True)
+def flow_angles(ua: float, va: float, wa: float, vair: float) -> tuple[float, float]:
+    """Angle of attack and sideslip (rad) of the air-relative velocity."""
+    alpha = math.atan2(wa, ua)
+    beta = math.asin(min(1.0, max(-1.0, va / vair))) if vair > 1e-9 else 0.0
+    return alpha, beta
+
+
+@nb.njit(cache=True)
 def _surface_xz(
     rho: float, ut: float, wt: float, area: float, slope: float, alpha_add: float, cd0: float
 ) -> tuple[float, float]:
@@ -160,20 +191,8 @@ def evaluate_core(
 
     sph, cph = math.sin(phi), math.cos(phi)
     sth, cth = math.sin(th), math.cos(th)
-    sps, cps = math.sin(psi), math.cos(psi)
-    # direction cosine matrix body <- NED
-    c11, c12, c13 = cth * cps, cth * sps, -sth
-    c21 = sph * sth * cps - cph * sps
-    c22 = sph * sth * sps + cph * cps
-    c23 = sph * cth
-    c31 = cph * sth * cps + sph * sps
-    c32 = cph * sth * sps - sph * cps
-    c33 = cph * cth
-
-    wn, we, wd = wind[0], wind[1], wind[2]
-    ua = ub - (c11 * wn + c12 * we + c13 * wd)
-    va = vb - (c21 * wn + c22 * we + c23 * wd)
-    wa = wb - (c31 * wn + c32 * we + c33 * wd)
+    c11, c12, c13, c21, c22, c23, c31, c32, c33 = dcm(phi, th, psi)
+    ua, va, wa = air_velocity(ub, vb, wb, c11, c12, c13, c21, c22, c23, c31, c32, c33, wind)
 
     if pv[P.ISA_VARYING] > 0.5:
         rho = isa_scalar(pv[P.FIELD_ELEVATION] - ze)[2]
@@ -364,8 +383,7 @@ def evaluate_core(
     diag[D.RHO] = rho
     diag[D.AIRSPEED] = vair
     if air_data:
-        diag[D.ALPHA] = math.atan2(wa, ua)
-        diag[D.BETA] = math.asin(min(1.0, max(-1.0, va / vair))) if vair > 1e-9 else 0.0
+        diag[D.ALPHA], diag[D.BETA] = flow_angles(ua, va, wa, vair)
     diag[D.FX] = fx
     diag[D.FY] = fy
     diag[D.FZ] = fz
@@ -378,13 +396,16 @@ def evaluate_core(
 def outputs_one(
     x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, y: np.ndarray
 ) -> None:
-    """Output vector y (13,) of one aircraft (paper order, see :mod:`.spec`)."""
-    xd = np.empty(13)
-    dg = np.empty(N_DIAG)
-    evaluate(x, u, wind, pv, xd, dg)
-    y[0] = dg[D.AIRSPEED]
-    y[1] = dg[D.ALPHA]
-    y[2] = dg[D.BETA]
+    """Output vector y (13,) of one aircraft (paper order, see :mod:`.spec`).
+
+    Only the air data need the wind; nothing else of the model is evaluated.
+    """
+    c11, c12, c13, c21, c22, c23, c31, c32, c33 = dcm(x[9], x[10], x[11])
+    ua, va, wa = air_velocity(x[0], x[1], x[2], c11, c12, c13, c21, c22, c23, c31, c32, c33,
+                              wind)
+    vair = math.sqrt(ua * ua + va * va + wa * wa)
+    y[0] = vair
+    y[1], y[2] = flow_angles(ua, va, wa, vair)
     y[3] = x[3]
     y[4] = x[4]
     y[5] = x[5]

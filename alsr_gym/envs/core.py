@@ -20,15 +20,15 @@ from enum import IntEnum
 import numba as nb
 import numpy as np
 
-from ..dynamics.kernel import RK4_WORK, rk4_work
+from ..dynamics.kernel import RK4_WORK, air_velocity, dcm, flow_angles, rk4_work
 
 N_OBS_Y = 13
 N_FEATURES = 6
 N_OBS = N_OBS_Y + 7 + N_FEATURES
 N_TERMS = 8
 OBS_CLIP = 10.0
-SCRATCH_TRIG = 23  # sin/cos of phi, theta, psi of the current state (kept up to date)
-SCRATCH_OBS = 29
+SCRATCH_DCM = 23  # direction cosines of the current state (kept up to date)
+SCRATCH_OBS = 32
 SCRATCH = SCRATCH_OBS + RK4_WORK
 
 
@@ -167,59 +167,38 @@ def gauss_pair(key: np.uint64, step: int, channel: int) -> tuple[float, float]:
 
 
 @nb.njit(cache=True)
-def gauss(key: np.uint64, step: int, channel: int) -> float:
-    """One standard normal draw (the first of :func:`gauss_pair`)."""
-    return gauss_pair(key, step, channel)[0]
-
-
-@nb.njit(cache=True)
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @nb.njit(cache=True)
-def _ned_velocity(x: np.ndarray) -> tuple[float, float, float]:
-    return _body_to_ned(x[9], x[10], x[11], x[0], x[1], x[2])
+def _set_dcm(x: np.ndarray, c: np.ndarray) -> None:
+    """Store the direction cosines body <- NED of state x in c (9,), row by row."""
+    c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8] = dcm(x[9], x[10], x[11])
 
 
 @nb.njit(cache=True)
-def _set_trig(x: np.ndarray, t: np.ndarray) -> None:
-    t[0], t[1] = math.sin(x[9]), math.cos(x[9])
-    t[2], t[3] = math.sin(x[10]), math.cos(x[10])
-    t[4], t[5] = math.sin(x[11]), math.cos(x[11])
+def _b2n(c: np.ndarray, u: float, v: float, w: float) -> tuple[float, float, float]:
+    """Body -> NED with stored direction cosines (see :func:`_set_dcm`): C_bn^T (u, v, w)."""
+    return (c[0] * u + c[3] * v + c[6] * w,
+            c[1] * u + c[4] * v + c[7] * w,
+            c[2] * u + c[5] * v + c[8] * w)
 
 
 @nb.njit(cache=True)
-def _b2n(t: np.ndarray, u: float, v: float, w: float) -> tuple[float, float, float]:
-    """Body -> NED with precomputed sin/cos (see :func:`_set_trig`)."""
-    sph, cph, sth, cth, sps, cps = t[0], t[1], t[2], t[3], t[4], t[5]
-    vn = cth * cps * u + (sph * sth * cps - cph * sps) * v + (cph * sth * cps + sph * sps) * w
-    ve = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
-    vd = -sth * u + sph * cth * v + cph * cth * w
-    return vn, ve, vd
+def _air(x: np.ndarray, c: np.ndarray, wind: np.ndarray) -> tuple[float, float, float, float]:
+    """Air-relative body velocity and airspeed of state x in the NED wind."""
+    ua, va, wa = air_velocity(x[0], x[1], x[2], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7],
+                              c[8], wind)
+    return ua, va, wa, math.sqrt(ua * ua + va * va + wa * wa)
 
 
 @nb.njit(cache=True)
-def _n2b(t: np.ndarray, n: float, e: float, d: float) -> tuple[float, float, float]:
-    """NED -> body with precomputed sin/cos."""
-    sph, cph, sth, cth, sps, cps = t[0], t[1], t[2], t[3], t[4], t[5]
-    bx = cth * cps * n + cth * sps * e - sth * d
-    by = (sph * sth * cps - cph * sps) * n + (sph * sth * sps + cph * cps) * e + sph * cth * d
-    bz = (cph * sth * cps + sph * sps) * n + (cph * sth * sps - sph * cps) * e + cph * cth * d
-    return bx, by, bz
-
-
-@nb.njit(cache=True)
-def _body_to_ned(
-    phi: float, theta: float, psi: float, u: float, v: float, w: float
-) -> tuple[float, float, float]:
-    sph, cph = math.sin(phi), math.cos(phi)
-    sth, cth = math.sin(theta), math.cos(theta)
-    sps, cps = math.sin(psi), math.cos(psi)
-    vn = cth * cps * u + (sph * sth * cps - cph * sps) * v + (cph * sth * cps + sph * sps) * w
-    ve = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
-    vd = -sth * u + sph * cth * v + cph * cth * w
-    return vn, ve, vd
+def ned_velocity(x: np.ndarray) -> tuple[float, float, float]:
+    """NED velocity (north, east, down), m/s, of a state x (13,)."""
+    c = np.empty(9)
+    _set_dcm(x, c)
+    return _b2n(c, x[0], x[1], x[2])
 
 
 @nb.njit(cache=True)
@@ -239,7 +218,7 @@ def _turbulence_step(ep: np.ndarray, mem: np.ndarray, key: np.uint64, step: int)
 
 
 @nb.njit(cache=True)
-def _wind(x: np.ndarray, ep: np.ndarray, mem: np.ndarray, out: np.ndarray, trig: np.ndarray
+def _wind(x: np.ndarray, ep: np.ndarray, mem: np.ndarray, out: np.ndarray, cbn: np.ndarray
           ) -> None:
     """NED wind: steady + 1-cosine gust + Dryden (body axes rotated to NED)."""
     out[0], out[1], out[2] = ep[E.WIND_N], ep[E.WIND_E], ep[E.WIND_D]
@@ -256,7 +235,7 @@ def _wind(x: np.ndarray, ep: np.ndarray, mem: np.ndarray, out: np.ndarray, trig:
     vg = ep[o + 10] * mem[t + 1] + ep[o + 11] * mem[t + 2]
     wg = ep[o + 19] * mem[t + 3] + ep[o + 20] * mem[t + 4]
     if ug != 0.0 or vg != 0.0 or wg != 0.0:
-        vn, ve, vd = _b2n(trig, ug, vg, wg)
+        vn, ve, vd = _b2n(cbn, ug, vg, wg)
         out[0] += vn
         out[1] += ve
         out[2] += vd
@@ -292,14 +271,14 @@ def _task_terms(
     mem: np.ndarray,
     cfg: np.ndarray,
     terms: np.ndarray,
-    trig: np.ndarray,
+    cbn: np.ndarray,
 ) -> tuple[int, bool]:
     """Reward terms (unweighted) and task termination of one env after its step."""
     for k in range(N_TERMS):
         terms[k] = 0.0
     deg = math.pi / 180.0
     h = -x[8]
-    vn, ve, vd = _b2n(trig, x[0], x[1], x[2])
+    vn, ve, vd = _b2n(cbn, x[0], x[1], x[2])
     dt = cfg[Cfg.DT]
     reason = Reason.NONE
     success = False
@@ -430,7 +409,7 @@ def _step_one(
     u = work[0:7]
     wind = work[7:10]
     xn = work[10:23]
-    trig = work[SCRATCH_TRIG : SCRATCH_TRIG + 6]
+    cbn = work[SCRATCH_DCM : SCRATCH_DCM + 9]
     for j in range(7):
         a = action[i, j] if cfg[Cfg.MASK + j] > 0.5 else 0.0
         if delta:
@@ -459,7 +438,7 @@ def _step_one(
     mem[i, M.EFFORT] += du2
     # 2. wind over the step, then 3. integrate
     _turbulence_step(ep[i], mem[i], key, step)
-    _wind(x[i], ep[i], mem[i], wind, trig)
+    _wind(x[i], ep[i], mem[i], wind, cbn)
     rk4_work(x[i], u, wind, pv[i], dt, nsub, xn, work[SCRATCH_OBS:])
     mem[i, M.TIME] += dt
     mem[i, M.STEP] = step + 1
@@ -476,13 +455,11 @@ def _step_one(
     else:
         x[i, :] = xn
         # air-relative speed and angle of attack after the step (wind held)
-        _set_trig(xn, trig)
-        wbx, wby, wbz = _n2b(trig, wind[0], wind[1], wind[2])
-        ua, va, wa = xn[0] - wbx, xn[1] - wby, xn[2] - wbz
-        vair = math.sqrt(ua * ua + va * va + wa * wa)
+        _set_dcm(xn, cbn)
+        ua, _, wa, vair = _air(xn, cbn, wind)
         alpha = math.atan2(wa, ua)
         why, ok = _task_terms(
-            int(cfg[Cfg.TASK]), x[i], u, du2, vair, ep[i], mem[i], cfg, terms[i], trig
+            int(cfg[Cfg.TASK]), x[i], u, du2, vair, ep[i], mem[i], cfg, terms[i], cbn
         )
         h = -x[i, 8]
         mem[i, M.MIN_OMEGA] = min(mem[i, M.MIN_OMEGA], x[i, 12])
@@ -504,7 +481,7 @@ def _step_one(
     terminated[i] = why != Reason.NONE
     reason[i] = why
     success[i] = mem[i, M.SUCCESS] > 0.5
-    observe(i, x, act, ep, mem, keys, cfg, obs, trig, work[SCRATCH_OBS:])
+    observe(i, x, act, ep, mem, keys, cfg, obs, cbn, work[SCRATCH_OBS:])
 
 
 @nb.njit(cache=True)
@@ -517,12 +494,12 @@ def observe(
     keys: np.ndarray,
     cfg: np.ndarray,
     obs: np.ndarray,
-    trig: np.ndarray,
+    cbn: np.ndarray,
     work: np.ndarray,
 ) -> None:
     """Scaled, noisy observation of env i (see the env docstring for the layout).
 
-    ``trig`` holds the sines and cosines of env i's Euler angles (:func:`_set_trig`).
+    ``cbn`` holds the direction cosines of env i's attitude (:func:`_set_dcm`).
     """
     xi = x[i]
     key = keys[i]
@@ -530,19 +507,16 @@ def observe(
     noise = cfg[Cfg.NOISE]
     # air data from the wind the aircraft flies in (steady + gust + turbulence)
     wind = work[0:3]
-    _wind(xi, ep[i], mem[i], wind, trig)
-    wbx, wby, wbz = _n2b(trig, wind[0], wind[1], wind[2])
-    ua, va, wa = xi[0] - wbx, xi[1] - wby, xi[2] - wbz
-    vair = math.sqrt(ua * ua + va * va + wa * wa)
+    _wind(xi, ep[i], mem[i], wind, cbn)
+    ua, va, wa, vair = _air(xi, cbn, wind)
     y = work[3 : 3 + N_OBS_Y + 2]
     y[0] = vair
-    y[1] = math.atan2(wa, ua)
-    y[2] = math.asin(min(1.0, max(-1.0, va / vair))) if vair > 1e-9 else 0.0
+    y[1], y[2] = flow_angles(ua, va, wa, vair)
     y[3], y[4], y[5] = xi[3], xi[4], xi[5]
     y[6] = _wrap(xi[11] - ep[i, E.X_REF + 11])
     y[7], y[8] = xi[10], xi[9]
     y[9], y[10], y[11], y[12] = xi[6], xi[7], -xi[8], xi[12]
-    vn, ve, vd = _b2n(trig, xi[0], xi[1], xi[2])
+    vn, ve, vd = _b2n(cbn, xi[0], xi[1], xi[2])
     y[13] = vd
     y[14] = math.sqrt(vn * vn + ve * ve)
     if noise > 0.0:
@@ -683,6 +657,6 @@ def observe_batch(
     """Observations of the envs listed in ``idx`` (after a reset)."""
     for k in range(idx.shape[0]):
         i = idx[k]
-        trig = scratch[i, SCRATCH_TRIG : SCRATCH_TRIG + 6]
-        _set_trig(x[i], trig)
-        observe(i, x, act, ep, mem, keys, cfg, obs, trig, scratch[i, SCRATCH_OBS:])
+        cbn = scratch[i, SCRATCH_DCM : SCRATCH_DCM + 9]
+        _set_dcm(x[i], cbn)
+        observe(i, x, act, ep, mem, keys, cfg, obs, cbn, scratch[i, SCRATCH_OBS:])

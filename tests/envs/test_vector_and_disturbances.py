@@ -79,13 +79,13 @@ def test_dryden_turbulence_matches_the_mil_spec() -> None:
     ep[E.DRYDEN : E.DRYDEN + 21] = dryden_discrete(level, h, v, dt)
     x = np.zeros(13)  # wings level, heading north: body = NED axes
     wind = np.zeros(3)
-    trig = np.array([0.0, 1.0, 0.0, 1.0, 0.0, 1.0])
+    cbn = np.eye(3).ravel()  # direction cosines of wings level, heading north
     n = 400_000
     out = np.empty((n, 3))
     key = np.uint64(12345)
     for k in range(n):
         core._turbulence_step(ep, mem, key, k)
-        core._wind(x, ep, mem, wind, trig)
+        core._wind(x, ep, mem, wind, cbn)
         out[k] = wind
     std = out.std(axis=0)
     # sampling error of a standard deviation: 1 / sqrt(2 N_eff), N_eff = T / (2 L / V);
