@@ -57,6 +57,21 @@ def _check_params(params: AircraftParams) -> np.ndarray:
     return params.packed
 
 
+def _evaluate(
+    x: object, u: object, params: AircraftParams, wind: object | None
+) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Validated batch evaluation: (dx/dt (N, 13), diagnostics (N, N_DIAG), single)."""
+    pv = _check_params(params)
+    xb, ub, wb, single = _prepare(x, u, wind)
+    out = np.empty_like(xb)
+    diag = np.empty((xb.shape[0], N_DIAG))
+    if xb.shape[0] >= PARALLEL_THRESHOLD:
+        kernel.derivatives_batch_parallel(xb, ub, wb, pv, out, diag)
+    else:
+        kernel.derivatives_batch(xb, ub, wb, pv, out, diag)
+    return out, diag, single
+
+
 def derivatives(
     x: np.ndarray, u: np.ndarray, params: AircraftParams, wind: np.ndarray | None = None
 ) -> np.ndarray:
@@ -83,14 +98,7 @@ def derivatives(
     ValueError
         If an input has the wrong shape or a non-finite entry (the message says which).
     """
-    pv = _check_params(params)
-    xb, ub, wb, single = _prepare(x, u, wind)
-    out = np.empty_like(xb)
-    diag = np.empty((xb.shape[0], N_DIAG))
-    if xb.shape[0] >= PARALLEL_THRESHOLD:
-        kernel.derivatives_batch_parallel(xb, ub, wb, pv, out, diag)
-    else:
-        kernel.derivatives_batch(xb, ub, wb, pv, out, diag)
+    out, _, single = _evaluate(x, u, params, wind)
     return out[0] if single else out
 
 
@@ -105,11 +113,7 @@ def diagnostics(
     ``"converged"``, ``"fx"``... (total body forces and moments, N and N m)); each value is
     a scalar for a single state or an (N,) array for a batch.
     """
-    pv = _check_params(params)
-    xb, ub, wb, single = _prepare(x, u, wind)
-    out = np.empty_like(xb)
-    diag = np.empty((xb.shape[0], N_DIAG))
-    kernel.derivatives_batch(xb, ub, wb, pv, out, diag)
+    _, diag, single = _evaluate(x, u, params, wind)
     return {d.name.lower(): (diag[0, d] if single else diag[:, d].copy()) for d in D}
 
 
