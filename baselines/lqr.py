@@ -112,6 +112,11 @@ class DesignPoint:
         return self.A_d - self.B_d @ self.K
 
 
+def regulated_states(task: str) -> list[int]:
+    """Indices of the design states a task regulates (finite :data:`MAX_DEVIATION`)."""
+    return [i for i, v in enumerate(MAX_DEVIATION[task]) if math.isfinite(v)]
+
+
 def design_model(lin: LinearModel, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact discrete augmented model (19 x 19, 19 x 7) at step ``dt``."""
     a = lin.A[np.ix_(_IDX, _IDX)] * np.outer(_SIGN, _SIGN)
@@ -152,8 +157,7 @@ def design(params: AircraftParams, task: str, airspeed: float, dt: float = 0.02)
     r = _bryson(MAX_COMMAND)
     # unregulated integrators (heading, height, cross-track) never feed back: leave them
     # out of the Riccati problem (their gains are zero)
-    keep = [i for i, v in enumerate(MAX_DEVIATION[task]) if math.isfinite(v)]
-    keep += list(range(NZ, NZ + 7))
+    keep = regulated_states(task) + list(range(NZ, NZ + 7))
     k = np.zeros((7, NZ + 7))
     k[:, keep] = dlqr(ad[np.ix_(keep, keep)], bd[keep], q[np.ix_(keep, keep)], r)
     return DesignPoint(airspeed, tr.x, tr.u, lin, ad, bd, k)
@@ -188,12 +192,20 @@ class GainSchedule:
         )
 
     def closed_loop_check(
-        self, params: AircraftParams, airspeed: float
+        self, params: AircraftParams, airspeed: float, regulated: bool = False
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Open- and closed-loop discrete eigenvalues at any airspeed with the scheduled K."""
+        """Open- and closed-loop discrete eigenvalues at any airspeed with the scheduled K.
+
+        With ``regulated``, only of the regulated states and the actuators (the unregulated
+        integrators keep their eigenvalue 1 and never feed back).
+        """
         d = design(params, self.task, airspeed, self.dt)
         k, _, _ = self.at(airspeed)
-        return np.linalg.eigvals(d.A_d), np.linalg.eigvals(d.A_d - d.B_d @ k)
+        a_open, a_closed = d.A_d, d.A_d - d.B_d @ k
+        if regulated:
+            keep = regulated_states(self.task) + list(range(NZ, NZ + 7))
+            a_open, a_closed = a_open[np.ix_(keep, keep)], a_closed[np.ix_(keep, keep)]
+        return np.linalg.eigvals(a_open), np.linalg.eigvals(a_closed)
 
 
 @lru_cache(maxsize=8)

@@ -11,7 +11,6 @@ named mode at each design speed, stability at intermediate speeds), ``poles.png`
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -21,7 +20,7 @@ from scipy.optimize import linear_sum_assignment
 
 from alsr_gym.envs import EVALUATION_LEVELS
 
-from .lqr import _IDX, _SIGN, DESIGN_STATES, MAX_DEVIATION, NZ, DesignPoint, schedule
+from .lqr import _IDX, _SIGN, DESIGN_STATES, NZ, DesignPoint, regulated_states, schedule
 
 TASKS = ("Stabilize", "Recovery", "Landing")
 _CHAR = {
@@ -44,7 +43,7 @@ def design_system(point: DesignPoint, task: str, closed: bool) -> tuple[np.ndarr
     lin = point.linear
     a = lin.A[np.ix_(_IDX, _IDX)] * np.outer(_SIGN, _SIGN)
     b = lin.B[_IDX, :] * _SIGN[:, None]
-    keep = [i for i, v in enumerate(MAX_DEVIATION[task]) if math.isfinite(v)]
+    keep = regulated_states(task)
     if closed:
         a = a - b @ point.K[:, :NZ]
     return a[np.ix_(keep, keep)], [DESIGN_STATES[i] for i in keep]
@@ -127,15 +126,13 @@ def design_report(out: Path) -> dict[str, Any]:
             "slowest closed-loop real part (1/s) |",
             "|---|---|---|",
         ]
-        keep = [i for i, v in enumerate(MAX_DEVIATION[task]) if math.isfinite(v)]
-        keep += list(range(NZ, NZ + 7))
         speeds = np.arange(sched.speeds[0], sched.speeds[-1] + 1e-9, 2.5)
         from alsr_gym.params import preset
 
         params = preset("alsr_av")
         worst = []
         for v in speeds:
-            _, cl = _regulated_closed_loop(sched, params, float(v), keep)
+            _, cl = sched.closed_loop_check(params, float(v), regulated=True)
             zmax = float(np.abs(cl).max())
             slow = float(np.max(np.log(cl).real / sched.dt))
             worst.append(zmax)
@@ -174,17 +171,6 @@ def design_report(out: Path) -> dict[str, Any]:
     lines += ["![poles](poles.png)", "", "![gains](gains.png)", ""]
     (out / "design.md").write_text("\n".join(lines))
     return result
-
-
-def _regulated_closed_loop(
-    sched: Any, params: Any, v: float, keep: list[int]
-) -> tuple[np.ndarray, np.ndarray]:
-    from .lqr import design
-
-    d = design(params, sched.task, v, sched.dt)
-    k, _, _ = sched.at(v)
-    acl = (d.A_d - d.B_d @ k)[np.ix_(keep, keep)]
-    return np.linalg.eigvals(d.A_d[np.ix_(keep, keep)]), np.linalg.eigvals(acl)
 
 
 def evaluation_report(

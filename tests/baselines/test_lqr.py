@@ -10,7 +10,6 @@ pytest.importorskip("control")
 from agents.evaluate import evaluate, summarize
 from alsr_gym.params import alsr_av
 from baselines import LQRController, dlqr, schedule
-from baselines.lqr import MAX_DEVIATION, NZ
 
 
 @pytest.mark.parametrize(
@@ -37,31 +36,19 @@ def test_continuous_lqr_matches_the_scalar_closed_form() -> None:
 @pytest.mark.parametrize("task", ["Stabilize", "Recovery", "Landing"])
 def test_closed_loop_stable_at_and_between_the_design_points(task: str) -> None:
     sched = schedule(task)
-    keep = [i for i, v in enumerate(MAX_DEVIATION[task]) if math.isfinite(v)]
-    keep += list(range(NZ, NZ + 7))
     params = alsr_av()
     speeds = list(sched.speeds) + [
         float(0.5 * (a + b)) for a, b in zip(sched.speeds[:-1], sched.speeds[1:], strict=True)
     ]
     for v in speeds:
         open_loop, closed = sched.closed_loop_check(params, v)
-        closed_reg = np.linalg.eigvals(
-            (lambda d, k: (d.A_d - d.B_d @ k)[np.ix_(keep, keep)])(
-                *_design_and_gain(sched, params, v)
-            )
-        )
+        _, closed_reg = sched.closed_loop_check(params, v, regulated=True)
         assert np.abs(closed_reg).max() < 0.9999, f"{task} at {v} m/s"
         assert len(closed) == len(open_loop)
     # in level flight the open loop is unstable (the spiral): the design has work to do
     assert task == "Landing" or any(
         np.abs(sched.closed_loop_check(params, v)[0]).max() > 1.0 for v in sched.speeds
     )
-
-
-def _design_and_gain(sched, params, v):  # type: ignore[no-untyped-def]
-    from baselines.lqr import design
-
-    return design(params, sched.task, v, sched.dt), sched.at(v)[0]
 
 
 @pytest.mark.parametrize("estimator", ["none", "ekf"])
