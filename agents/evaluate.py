@@ -31,6 +31,11 @@ class Controller(Protocol):
     ) -> tuple[np.ndarray, Any]: ...
 
 
+def _action_shape(obs: np.ndarray, action_dim: int) -> tuple[int, ...]:
+    """Action shape for one observation (obs_dim,) or a batch (n, obs_dim)."""
+    return (action_dim,) if np.ndim(obs) == 1 else (len(obs), action_dim)
+
+
 class ZeroPolicy:
     """Open loop: every action 0, i.e. the trim controls held (delta action mode)."""
 
@@ -46,7 +51,7 @@ class ZeroPolicy:
         episode_start: Any = None,
         deterministic: bool = True,
     ) -> tuple[np.ndarray, Any]:
-        shape = (self.action_dim,) if np.ndim(obs) == 1 else (len(obs), self.action_dim)
+        shape = _action_shape(obs, self.action_dim)
         return np.zeros(shape, dtype=np.float32), state
 
 
@@ -66,7 +71,7 @@ class RandomPolicy:
         episode_start: Any = None,
         deterministic: bool = True,
     ) -> tuple[np.ndarray, Any]:
-        shape = (self.action_dim,) if np.ndim(obs) == 1 else (len(obs), self.action_dim)
+        shape = _action_shape(obs, self.action_dim)
         return self.rng.uniform(-1, 1, shape).astype(np.float32), state
 
 

@@ -350,10 +350,10 @@ class AutogyroBatch:
         ep = self.ep[i]
         ep[:] = 0.0
         ep[E.U_TRIM : E.U_TRIM + 7] = u_trim
-        xref = x0.copy() if spec.task == Task.STABILIZE else x0
+        # the reference: the trim for Stabilize, the initial state otherwise
+        xref = x0
         if spec.task == Task.STABILIZE:
-            xref, _ = trim_point(self.params, speed)
-            xref = xref.copy()
+            xref = trim_point(self.params, speed)[0].copy()
             xref[S.ZE] = x0[S.ZE] if "state" in options else -spec.altitude
             xref[S.PSI] = x0[S.PSI]
         ep[E.X_REF : E.X_REF + 13] = xref
