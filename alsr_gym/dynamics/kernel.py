@@ -17,8 +17,11 @@ Components (MODEL.md section 3)
 -------------------------------
 - rotor: Prouty closed form with Glauert inflow (:mod:`.rotor`), forces by Eq. (1) with
   H's z part and the cos b1s factors kept, moment r_hub x F, dOmega/dt = -Q_M / J;
+  options: flapping in the hub-wind frame, the TPP side force, Cheeseman-Bennett ground
+  effect, the teeter stop with its hub moment (``ModelOptions``);
 - fuselage: drag -1/2 rho |V| f (u_a, v_a, w_a) at the c.g.;
-- horizontal stabiliser: two halves with the left and right elevon, lift
+- horizontal stabiliser: two halves with the left and right elevon (optionally seeing
+  the p y and r y velocities of their spanwise position), lift
   q_t S/2 a sin(alpha_e) cos(alpha_e) (a alpha_e to first order, bounded past stall),
   alpha_e = alpha_t + i_HS - tau_e delta_e, drag c_d0 + C_flat sin^2(alpha_e);
 - fins: side force q_v S a sin(alpha_f) cos(alpha_f), alpha_f = -beta_v - tau_r delta_r;
@@ -40,7 +43,7 @@ import numpy as np
 
 from ..params.layout import P
 from .atmosphere import isa_scalar
-from .rotor import rotor_closed_form
+from .rotor import blade_flow_state, rotor_closed_form
 
 # Normal-force coefficient of a flat plate broadside on, for tail drag past stall.
 _FLAT_PLATE_CD = 1.2
@@ -76,6 +79,16 @@ class D(IntEnum):
     MX = 23
     MY = 24
     MZ = 25
+    CY_SIGMA = 26
+    SIDE_FORCE = 27
+    HEIGHT_RATIO = 28
+    TEETER = 29
+    AT_STOP = 30
+    STALLED_FRACTION = 31
+    REVERSE_FRACTION = 32
+    ALPHA_MAX = 33
+    HUB_MX = 34
+    HUB_MY = 35
 
 
 N_DIAG = len(D)
@@ -209,13 +222,16 @@ def evaluate_core(
 
     # horizontal stabiliser, two halves, each with its elevon (+ TE up = nose up)
     xh, zh = pv[P.HS_X], pv[P.HS_Z]
-    ut = ua + q * zh
-    wt = wa - q * xh
     base = pv[P.HS_INC]
     ye = pv[P.ELEVON_ARM]
+    # each half at (x_h, +-y_e, z_h) sees (u, v, w) + omega x r; the p y and r y parts
+    # (tail roll damping, differential drag) only with the tail_rate_velocity option
+    yrate = pv[P.TAIL_RATES]
     for side in range(2):
         de = d_el if side == 0 else d_er
         yy = -ye if side == 0 else ye
+        ut = ua + q * zh - yrate * r * yy
+        wt = wa - q * xh + yrate * p * yy
         sfx, sfz = _surface_xz(
             rho, ut, wt, 0.5 * pv[P.HS_AREA], pv[P.HS_SLOPE], base - pv[P.TAU_E] * de, pv[P.HS_CD0]
         )
@@ -280,14 +296,33 @@ def evaluate_core(
         if pv[P.INFLOW_PAPER] > 0.5:
             # paper: hover-value inflow from the weight, v_h^2 = W / (2 rho A)
             ct_fixed = pv[P.MASS] * pv[P.GRAVITY] / (rho * a_disk * tip * tip)
-        ct_s, ch_s, cq_s, a1s, b1s, nu, lam, iters, conv = rotor_closed_form(
+        # the flapping is solved in the hub-wind frame (x along the in-plane wind, so a
+        # sideslip blows the disc back away from it: rotor dihedral; rates resolved in
+        # shaft axes) or, as the paper's Eq. (1) does, with body rates in body-aligned
+        # axes; cyclic and rates rotate by the hub sideslip beta_h
+        if pv[P.FLAP_HUB_WIND] > 0.5:
+            cw, sw = cbh, sbh
+            p_s = p * ci - r * si
+        else:
+            cw, sw = 1.0, 0.0
+            p_s = p
+        q_s = q
+        a1w = a1c * cw - b1c * sw
+        b1w = a1c * sw + b1c * cw
+        pw = p_s * cw + q_s * sw
+        qw = -p_s * sw + q_s * cw
+        # hub height over R above the ground plane z_e = 0 (ground effect)
+        hgt = math.inf
+        if pv[P.GROUND_EFFECT] > 0.5:
+            hgt = -(ze + c13 * hx + c33 * hz) / rr
+        ct_s, ch_s, cq_s, cy_s, a1f, b1f, nu, lam, iters, conv = rotor_closed_form(
             mu_c,
             lam_s,
             th0,
-            a1c,
-            b1c,
-            p / om,
-            q / om,
+            a1w,
+            b1w,
+            pw / om,
+            qw / om,
             ct_fixed,
             pv[P.LIFT_SLOPE],
             sigma,
@@ -300,25 +335,52 @@ def evaluate_core(
             np.nan,
             pv[P.CD_ON_COLLECTIVE] > 0.5,
             pv[P.KAPPA_I],
+            hgt,
         )
+        # disc tilt back in shaft axes
+        a1s = a1f * cw + b1f * sw
+        b1s = -a1f * sw + b1f * cw
         qdyn = rho * a_disk * tip * tip
         thrust = ct_s * sigma * qdyn
         hforce = ch_s * sigma * qdyn
+        yforce = cy_s * sigma * qdyn * pv[P.SIDE_FORCE]
         torque = cq_s * sigma * qdyn * rr  # rho A_blades (Omega R)^2 R
+        # teetering hub: the disc tilt relative to the shaft is limited by the flapping
+        # stop; beyond it the blades ride on the stop and the hub carries the aerodynamic
+        # moment that would have tilted the disc further. A disc held off its equilibrium
+        # by d sees a cyclic pitch of d and a 1/rev flap moment of (N/2) I_beta Omega^2
+        # gamma/8 per rad, 90 deg ahead of the tilt it drives (the precession of a disc
+        # of angular momentum along -z for direction +1): an aft excess gives a left
+        # rolling moment, a right excess a nose-up one. On the stop the q/Omega and
+        # p/Omega terms of the flapping then give exactly the rigid rotor's gyroscopic
+        # moment N I_beta Omega q and hub damping -(N/2) gamma/8 I_beta Omega p.
+        teeter = math.sqrt(a1s * a1s + b1s * b1s)
+        hub_mx, hub_my = 0.0, 0.0
+        stop = pv[P.TEETER_STOP]
+        if pv[P.FLAP_STOP] > 0.5 and teeter > stop:
+            k_hub = pv[P.DIRECTION] * pv[P.FLAP_STOP_GAIN] * rho * om * om
+            excess = (teeter - stop) / teeter
+            hub_mx = -k_hub * a1s * excess
+            hub_my = k_hub * b1s * excess
+            a1s -= a1s * excess
+            b1s -= b1s * excess
+            diag[D.AT_STOP] = 1.0
         dd = a1s + i_m
         sd, cd = math.sin(dd), math.cos(dd)
         sb, cb = math.sin(b1s), math.cos(b1s)
-        # rotor force in body axes, paper Eq. (1) with H's z part and cos b1s kept
-        rfx = -thrust * sd * cb - hforce * cd * cbh
-        rfy = thrust * sb - hforce * sbh
-        rfz = -thrust * cd * cb + hforce * sd * cbh
+        # rotor force in body axes, paper Eq. (1) with H's z part and cos b1s kept; the
+        # side force along the TPP's y axis of the hub-wind frame
+        rfx = -thrust * sd * cb - hforce * cd * cbh - yforce * cd * sbh
+        rfy = thrust * sb - hforce * sbh + yforce * cbh
+        rfz = -thrust * cd * cb + hforce * sd * cbh + yforce * sd * sbh
         fx += rfx
         fy += rfy
         fz += rfz
         cx, cy, cz = _cross(hx, 0.0, hz, rfx, rfy, rfz)
-        mx += cx
-        my += cy
-        mz += cz
+        # hub moment from the stop, shaft axes -> body axes
+        mx += cx + hub_mx * ci
+        my += cy + hub_my
+        mz += cz - hub_mx * si
         # frictionless shaft: the torque only decelerates the rotor
         omdot = -torque / pv[P.J_ROTOR]
         if pv[P.GYRO] > 0.5:
@@ -332,18 +394,35 @@ def evaluate_core(
         diag[D.CT_SIGMA] = ct_s
         diag[D.CH_SIGMA] = ch_s
         diag[D.CQ_SIGMA] = cq_s
+        diag[D.CY_SIGMA] = cy_s
         diag[D.A1S] = a1s
         diag[D.B1S] = b1s
         diag[D.NU] = nu
         diag[D.LAMBDA_TPP] = lam
         diag[D.THRUST] = thrust
         diag[D.H_FORCE] = hforce
+        diag[D.SIDE_FORCE] = yforce
         diag[D.TORQUE] = torque
+        diag[D.HEIGHT_RATIO] = hgt
+        diag[D.TEETER] = teeter
+        diag[D.HUB_MX] = hub_mx
+        diag[D.HUB_MY] = hub_my
         diag[D.CONVERGED] = 1.0 if conv else 0.0
         diag[D.ITERATIONS] = iters
+        if air_data:
+            # validity of the attached-flow closed form: stalled and reverse-flow disc
+            # fractions and the largest blade angle of attack, in the frame it was solved
+            g = pv[P.B1S_FACTOR] * nu
+            th1c = pv[P.DIRECTION] * (a1w - b1f)
+            th1s = b1w + a1f
+            sf, rf, am = blade_flow_state(mu_c, lam, g, th0, th1c, th1s, pv[P.ALPHA_STALL])
+            diag[D.STALLED_FRACTION] = sf
+            diag[D.REVERSE_FRACTION] = rf
+            diag[D.ALPHA_MAX] = am
     else:
         diag[D.STALLED] = 1.0
         diag[D.CONVERGED] = 1.0
+        diag[D.STALLED_FRACTION] = 1.0
 
     # gravity
     m = pv[P.MASS]

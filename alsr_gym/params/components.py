@@ -24,15 +24,24 @@ InflowModel = Literal["live", "paper"]
 A1sDenominator = Literal["printed", "derived"]
 AtmosphereModel = Literal["constant", "isa"]
 ProfileDragModel = Literal["loading", "collective"]
+FlappingAxes = Literal["body", "hub_wind"]
 
 
 def _check_finite(obj: object) -> None:
+    """Type and finiteness of every field: numbers are real numbers, switches real bools."""
     for f in fields(obj):  # type: ignore[arg-type]
         value = getattr(obj, f.name)
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+        kind = f.type if isinstance(f.type, str) else getattr(f.type, "__name__", "")
+        where = f"{type(obj).__name__}.{f.name}"
+        if kind == "bool":
+            if not isinstance(value, bool):
+                raise ValueError(f"{where} must be True or False, got {value!r}")
             continue
-        if not math.isfinite(value):
-            raise ValueError(f"{type(obj).__name__}.{f.name} must be finite, got {value!r}")
+        if kind in ("float", "int"):
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"{where} must be a number, got {value!r}")
+            if not math.isfinite(value):
+                raise ValueError(f"{where} must be finite, got {value!r}")
 
 
 def _check_positive(obj: object, *names: str) -> None:
@@ -96,6 +105,12 @@ class RotorParams:
     max_advance_ratio : float
         The closed form is evaluated with mu clipped to this value (reverse flow makes
         it meaningless beyond about 1); the diagnostics flag the clip.
+    teeter_stop : float
+        Largest disc tilt relative to the shaft before the teetering hub reaches its
+        flapping stop, rad (used with ``ModelOptions.flap_stop``).
+    cl_max : float
+        Blade section maximum lift coefficient; the stall angle of attack is
+        cl_max / lift_slope (the diagnostics' stalled fraction of the disc).
     """
 
     radius: float
@@ -115,9 +130,13 @@ class RotorParams:
     max_advance_ratio: float = 1.0
     induced_power_factor: float = 1.0
     valid_advance_ratio: float = 0.55
+    teeter_stop: float = 0.2094
+    cl_max: float = 1.1
 
     def __post_init__(self) -> None:
         _check_finite(self)
+        _check_range(self, "teeter_stop", 0.02, 0.6)
+        _check_range(self, "cl_max", 0.3, 2.5)
         _check_positive(
             self,
             "radius",
@@ -314,6 +333,21 @@ class ModelOptions:
     profile_drag : {"loading", "collective"}
         Variable of the blade drag polar c_d = cd0 + cd2 x^2: the mean blade angle of
         attack 6 C_T/sigma / a (blade loading), or the collective theta_0.
+    flapping_axes : {"body", "hub_wind"}
+        ``"body"``: flapping solved with the cyclic and rates in body-aligned axes and
+        applied as body tilts (the paper's Eq. (1)); ``"hub_wind"``: solved in the
+        hub-wind frame (x along the in-plane wind, rates in shaft axes) and rotated
+        back, so the disc blows back away from a sideslip (rotor dihedral).
+    tail_rate_velocity : bool
+        The stabiliser halves see the p y and r y parts of omega x r at their spanwise
+        position (tail roll damping, yaw from differential drag).
+    rotor_side_force : bool
+        The TPP side force of the linear inflow gradient (blade-element cos-psi harmonic).
+    ground_effect : bool
+        Cheeseman-Bennett ground effect on the induced inflow, ground plane z_e = 0.
+    flap_stop : bool
+        The teetering hub's flapping stop (``RotorParams.teeter_stop``) and the hub
+        moment it transmits when the disc rides on it.
     """
 
     inflow: InflowModel = "live"
@@ -323,9 +357,19 @@ class ModelOptions:
     atmosphere: AtmosphereModel = "constant"
     field_elevation: float = 0.0
     profile_drag: ProfileDragModel = "loading"
+    flapping_axes: FlappingAxes = "body"
+    tail_rate_velocity: bool = False
+    rotor_side_force: bool = False
+    ground_effect: bool = False
+    flap_stop: bool = False
 
     def __post_init__(self) -> None:
         _check_finite(self)
+        if self.flapping_axes not in ("body", "hub_wind"):
+            raise ValueError(
+                "ModelOptions.flapping_axes must be 'body' or 'hub_wind', "
+                f"got {self.flapping_axes!r}"
+            )
         if self.profile_drag not in ("loading", "collective"):
             raise ValueError(
                 "ModelOptions.profile_drag must be 'loading' or 'collective', "

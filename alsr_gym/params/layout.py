@@ -65,6 +65,14 @@ class P(IntEnum):
     RHO_FIELD = 44
     COS_I_M = 45
     SIN_I_M = 46
+    FLAP_HUB_WIND = 47
+    TAIL_RATES = 48
+    SIDE_FORCE = 49
+    GROUND_EFFECT = 50
+    FLAP_STOP = 51
+    TEETER_STOP = 52
+    FLAP_STOP_GAIN = 53
+    ALPHA_STALL = 54
 
 
 N_PARAMS = len(P)
@@ -86,7 +94,7 @@ def pack(params: AircraftParams) -> np.ndarray:
         params.mass,
         params.options,
     )
-    v = np.empty(N_PARAMS)
+    v = np.full(N_PARAMS, np.nan)
     v[P.R] = r.radius
     v[P.SIGMA] = r.solidity
     v[P.A_DISK] = r.disc_area
@@ -134,5 +142,18 @@ def pack(params: AircraftParams) -> np.ndarray:
     v[P.COS_I_M] = np.cos(r.shaft_tilt)
     v[P.SIN_I_M] = np.sin(r.shaft_tilt)
     v[P.CD_ON_COLLECTIVE] = 1.0 if o.profile_drag == "collective" else 0.0
+    v[P.FLAP_HUB_WIND] = 1.0 if o.flapping_axes == "hub_wind" else 0.0
+    v[P.TAIL_RATES] = 1.0 if o.tail_rate_velocity else 0.0
+    v[P.SIDE_FORCE] = 1.0 if o.rotor_side_force else 0.0
+    v[P.GROUND_EFFECT] = 1.0 if o.ground_effect else 0.0
+    v[P.FLAP_STOP] = 1.0 if o.flap_stop else 0.0
+    v[P.TEETER_STOP] = r.teeter_stop
+    # hub moment per rad of disc tilt held off its equilibrium, over rho Omega^2:
+    # (N/2) I_beta gamma/8 = (N/2) a c R^4 / 8
+    v[P.FLAP_STOP_GAIN] = 0.5 * r.n_blades * r.lift_slope * r.chord * r.radius**4 / 8.0
+    v[P.ALPHA_STALL] = r.cl_max / r.lift_slope
+    missing = [P(i).name for i in np.flatnonzero(~np.isfinite(v))]
+    if missing:
+        raise ValueError(f"pack: parameter entries left unset or not finite: {missing}")
     v.setflags(write=False)
     return v

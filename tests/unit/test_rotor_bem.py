@@ -97,9 +97,12 @@ def _closed(mu, lam_s, theta0, a1c, b1c, kappa, derived=True, ct_fixed=CT_FIXED)
         float(kappa),  # b1s_factor
         math.nan,  # nu0: cold start
     )
-    ct_s, ch_s, cq_s, a1s, b1s, nu, lam, _iters, converged = out
+    ct_s, ch_s, cq_s, cy_s, a1s, b1s, nu, lam, _iters, converged = out
     assert converged
-    return {"ct": ct_s, "ch": ch_s, "cq": cq_s, "a1s": a1s, "b1s": b1s, "nu": nu, "lam": lam}
+    return {
+        "ct": ct_s, "ch": ch_s, "cq": cq_s, "cy": cy_s, "a1s": a1s, "b1s": b1s, "nu": nu,
+        "lam": lam,
+    }
 
 
 def _blade_loads(mu, lam_s, theta0, a1c, b1c, nu, kappa, a1s, b1s, cd=CD0):
@@ -121,6 +124,8 @@ def _blade_loads(mu, lam_s, theta0, a1c, b1c, nu, kappa, a1s, b1s, cd=CD0):
         "ct": 0.5 * np.mean(rint(lift)),
         "cq": 0.5 * np.mean(rint(r * force)),
         "ch": 0.5 * np.mean(rint(force) * np.sin(_PSI)),
+        # the in-plane force opposes the blade's motion (sin psi, cos psi): + y is -cos
+        "cy": -0.5 * np.mean(rint(force) * np.cos(_PSI)),
         "m_cos": 2.0 * np.mean(moment * np.cos(_PSI)),
         "m_sin": 2.0 * np.mean(moment * np.sin(_PSI)),
         "lam": lam_tpp,
@@ -235,3 +240,21 @@ def test_printed_denominator_misses_bem():
     err = abs(cf["a1s"] - ref["a1s"])  # measured 0.0151 rad, 10.9 % of a1s = 0.138
     assert err > 1e6 * TIGHT
     assert err > 0.05 * abs(ref["a1s"])
+
+
+@pytest.mark.parametrize("kappa", [0.0, 1.0, 1.4])
+@pytest.mark.parametrize(("mu", "theta0", "lam_s", "a1c", "b1c"), CASES, ids=CASE_IDS)
+def test_side_force_matches_bem(mu, theta0, lam_s, a1c, b1c, kappa):
+    """The TPP side force C_Y/sigma is the BEM's cos-psi in-plane harmonic (to 1e-9).
+
+    Measured: agreement to ~1e-17 absolute; C_Y/sigma is -1e-3 .. -4e-3 at kappa = 1, a
+    few per cent of C_T/sigma, and vanishes with the inflow gradient and the TPP-relative
+    lateral pitch (kappa = 0 gives b1s = A1, so both are zero).
+    """
+    cf = _closed(mu, lam_s, theta0, a1c, b1c, kappa)
+    ref = bem_trim(mu, lam_s, theta0, a1c, b1c, cf["nu"], kappa)
+    assert cf["cy"] == pytest.approx(ref["cy"], rel=TIGHT, abs=TIGHT)
+    if kappa == 0.0:
+        assert abs(ref["cy"]) < 1e-15
+    else:
+        assert abs(ref["cy"]) > 1e-4  # large enough that the comparison means something
