@@ -79,6 +79,8 @@ class AutogyroEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         b = self._batch
+        if not b.was_reset[0]:
+            raise RuntimeError("step() called before reset(); call reset() first")
         if b.terminated[0]:
             raise RuntimeError("step() called after the episode terminated; call reset()")
         a = b.check_actions(action, single=True)
@@ -113,6 +115,8 @@ class AutogyroEnv(gym.Env[np.ndarray, np.ndarray]):
             return None
         from .render import Renderer
 
+        if not self._batch.was_reset[0]:
+            raise RuntimeError("render() called before reset(); call reset() first")
         if self._renderer is None:
             self._renderer = Renderer(self.task_name)
         frame = self._renderer.draw(self._batch, 0)

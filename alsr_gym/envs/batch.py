@@ -129,12 +129,25 @@ class EnvOptions:
     def __post_init__(self) -> None:
         if self.task not in TASKS:
             raise ValueError(f"unknown task {self.task!r}; choose one of {sorted(TASKS)}")
+        if not isinstance(self.preset, str):
+            raise ValueError(f"preset must be a preset name (a string), got {self.preset!r}")
         preset(self.preset)  # raises on an unknown preset
+        _real("control_rate", self.control_rate)
         if not (math.isfinite(self.control_rate) and 1.0 <= self.control_rate <= 1000.0):
             raise ValueError(f"control_rate must be in [1, 1000] Hz, got {self.control_rate!r}")
-        if not isinstance(self.substeps, (int, np.integer)) or not 1 <= self.substeps <= 100:
+        if (isinstance(self.substeps, (bool, np.bool_))
+                or not isinstance(self.substeps, (int, np.integer))
+                or not 1 <= self.substeps <= 100):
             raise ValueError(f"substeps must be an int in [1, 100], got {self.substeps!r}")
-        if self.action_mode not in ("delta", "absolute"):
+        h = 1.0 / (self.control_rate * self.substeps)
+        if h > MAX_RK4_STEP + 1e-12:
+            need = math.ceil(1.0 / (self.control_rate * MAX_RK4_STEP) - 1e-9)
+            raise ValueError(
+                f"control_rate {self.control_rate!r} Hz with substeps {self.substeps} gives RK4 "
+                f"steps of {h:.3g} s, above the {MAX_RK4_STEP} s the model is integrated "
+                f"accurately with; use substeps >= {need}"
+            )
+        if not isinstance(self.action_mode, str) or self.action_mode not in ("delta", "absolute"):
             raise ValueError(f"action_mode must be 'delta' or 'absolute', got {self.action_mode!r}")
         if self.controls is not None:
             bad = [c for c in self.controls if c not in CONTROL_NAMES]
@@ -142,24 +155,31 @@ class EnvOptions:
                 raise ValueError(
                     f"controls must be distinct names from {CONTROL_NAMES}, got {self.controls!r}"
                 )
+        for name in ("actuators", "gusts", "randomize"):
+            check_flag(name, getattr(self, name))
+        _real("sensor_noise", self.sensor_noise)
         if not (math.isfinite(self.sensor_noise) and 0.0 <= self.sensor_noise <= 10.0):
             raise ValueError(f"sensor_noise must be in [0, 10], got {self.sensor_noise!r}")
-        if self.turbulence not in (*TURBULENCE_LEVELS, "random"):
+        if not isinstance(self.turbulence, str) or self.turbulence not in (
+            *TURBULENCE_LEVELS, "random"
+        ):
             raise ValueError(
                 f"turbulence must be one of {(*TURBULENCE_LEVELS, 'random')}, "
                 f"got {self.turbulence!r}"
             )
-        w = np.asarray(self.wind, dtype=float)
-        if w.shape != (3,) or not np.all(np.isfinite(w)) or np.linalg.norm(w) > 30.0:
-            raise ValueError(
-                f"wind must be 3 finite NED components under 30 m/s, got {self.wind!r}"
-            )
+        check_wind(self.wind, "wind")
         if self.render_mode not in (None, "rgb_array", "human"):
             raise ValueError(
                 f"render_mode must be None, 'rgb_array' or 'human', got {self.render_mode!r}"
             )
-        if self.max_episode_steps is not None and self.max_episode_steps < 1:
-            raise ValueError("max_episode_steps must be >= 1")
+        if self.max_episode_steps is not None and (
+            isinstance(self.max_episode_steps, (bool, np.bool_))
+            or not isinstance(self.max_episode_steps, (int, np.integer))
+            or self.max_episode_steps < 1
+        ):
+            raise ValueError(
+                f"max_episode_steps must be None or an int >= 1, got {self.max_episode_steps!r}"
+            )
 
     @property
     def spec(self) -> TaskSpec:
@@ -186,10 +206,65 @@ def make_options(task: str, kwargs: Mapping[str, Any]) -> EnvOptions:
         )
     kw = dict(kwargs)
     if kw.get("controls") is not None:
+        if isinstance(kw["controls"], str):
+            raise ValueError(
+                f"controls must be a list of control names, got the string {kw['controls']!r}"
+            )
         kw["controls"] = tuple(kw["controls"])
     if "wind" in kw:
-        kw["wind"] = tuple(float(v) for v in kw["wind"])
+        kw["wind"] = tuple(check_wind(kw["wind"], "wind"))
     return EnvOptions(task=task, **kw)
+
+
+# The largest RK4 step (s). Measured with the default preset: the fastest eigenvalue of
+# the linearised model over the trim envelope and the task start states is |lambda| =
+# 10.6 1/s (74 m/s), so RK4's stability limit (|lambda h| < 2.79) is h = 0.26 s; one RK4
+# step per control step diverged at 3 Hz (h = 0.33 s) in random-action episodes of every
+# task, and 5 s of open-loop flight from an upset is off by 0.1 m/s at h = 0.2 s and by
+# 4e-4 m/s at 0.05 s against h = 2.5 ms. 0.05 s keeps a factor 5 from the stability limit.
+MAX_RK4_STEP = 0.05
+# largest steady wind (m/s), as an option and per reset
+MAX_WIND = 30.0
+
+
+def _real(name: str, value: Any) -> None:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.number)):
+        raise ValueError(f"{name} must be a real number, got {value!r}")
+
+
+def check_flag(name: str, value: Any) -> bool:
+    """``value`` if it is a real boolean (True, False, numpy bools), else a ValueError."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(
+            f"{name} must be True or False, got {value!r} ({type(value).__name__}); strings "
+            "such as 'no' and numbers are not accepted"
+        )
+    return bool(value)
+
+
+def check_wind(value: Any, name: str) -> np.ndarray:
+    """Three finite NED components (m/s) under :data:`MAX_WIND`."""
+    try:
+        w = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        w = None
+    if (
+        isinstance(value, str)
+        or w is None
+        or w.shape != (3,)
+        or not np.all(np.isfinite(w))
+        or np.linalg.norm(w) > MAX_WIND
+    ):
+        raise ValueError(
+            f"{name} must be 3 finite NED components (m/s) under {MAX_WIND} m/s, got {value!r}"
+        )
+    return w
+
+
+def _seed_value(value: Any, name: str) -> int:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise ValueError(f"{name} must be an int >= 0, got {value!r}")
+    return int(value)
 
 
 _RESET_KEYS = {"state", "trim_speed", "deviation", "turbulence", "disturbance_seed", "gust", "wind"}
@@ -270,8 +345,10 @@ class AutogyroBatch:
     """N aircraft, their episode data and generators; stepped by :mod:`.core`."""
 
     def __init__(self, opts: EnvOptions, num_envs: int = 1) -> None:
-        if num_envs < 1:
-            raise ValueError("num_envs must be >= 1")
+        if (isinstance(num_envs, (bool, np.bool_)) or not isinstance(num_envs, (int, np.integer))
+                or num_envs < 1):
+            raise ValueError(f"num_envs must be an int >= 1, got {num_envs!r}")
+        num_envs = int(num_envs)
         self.opts = opts
         self.n = num_envs
         self.params = preset(opts.preset)
@@ -297,6 +374,7 @@ class AutogyroBatch:
         self.action_idx = np.array(opts.control_indices)
         self._full_action = np.zeros((n, 7))
         self.trajectories: list[list[np.ndarray]] = [[] for _ in range(n)]
+        self.was_reset = np.zeros(n, dtype=np.bool_)
 
     # ----------------------------------------------------------------- reset
     def reset_env(
@@ -304,7 +382,9 @@ class AutogyroBatch:
     ) -> None:
         """Reset env i (its generator re-seeded when ``seed`` is given)."""
         if seed is not None:
-            self.rngs[i] = np.random.default_rng(seed)
+            self.rngs[i] = np.random.default_rng(_seed_value(seed, "seed"))
+        if options is not None and not isinstance(options, Mapping):
+            raise ValueError(f"reset options must be a dict, got {type(options).__name__}")
         options = dict(options or {})
         unknown = sorted(set(options) - _RESET_KEYS)
         if unknown:
@@ -314,7 +394,14 @@ class AutogyroBatch:
         params = _randomized(self.params, rng) if self.opts.randomize else self.params
         self.pv[i] = params.packed
         x0, u_trim, speed = sample_initial(spec, self.params, rng)
+        omega_nom = self.params.rotor.nominal_speed
+        if "state" in options and ("trim_speed" in options or "deviation" in options):
+            raise ValueError(
+                "options['state'] replaces the initial state; it cannot be combined with "
+                "'trim_speed' or 'deviation'"
+            )
         if "trim_speed" in options:
+            _real("options['trim_speed']", options["trim_speed"])
             speed = float(options["trim_speed"])
             if not (math.isfinite(speed) and 30.0 <= speed <= 78.0):
                 raise ValueError(f"options['trim_speed'] must be in [30, 78] m/s, got {speed!r}")
@@ -329,15 +416,19 @@ class AutogyroBatch:
             dev = np.asarray(options["deviation"], dtype=float)
             if dev.shape != (13,) or not np.all(np.isfinite(dev)):
                 raise ValueError("options['deviation'] must be 13 finite numbers")
-            x0 = x0 + dev
+            x0 = check_initial_state(
+                x0 + dev, omega_nom, "the state of options['deviation'] (the start plus it)"
+            )
         if "state" in options:
-            x0 = check_initial_state(options["state"])
+            x0 = check_initial_state(options["state"], omega_nom)
             v = float(np.linalg.norm(x0[:3]))
             speed = v
             _, u_trim = trim_point(
                 self.params, float(np.clip(v, 34.0, 75.0)), spec.flight_path_angle
             )
         level = options.get("turbulence", self.opts.turbulence)
+        if not isinstance(level, str):
+            raise ValueError(f"options['turbulence'] must be a level name, got {level!r}")
         if level == "random":
             level = str(rng.choice(["none", "light", "moderate"]))
         if level not in TURBULENCE_LEVELS:
@@ -346,6 +437,8 @@ class AutogyroBatch:
             )
         self.levels[i] = level
         dseed = options.get("disturbance_seed")
+        if dseed is not None:
+            dseed = _seed_value(dseed, "options['disturbance_seed']")
         drng = np.random.default_rng(dseed) if dseed is not None else rng
         ep = self.ep[i]
         ep[:] = 0.0
@@ -358,11 +451,11 @@ class AutogyroBatch:
             xref[S.PSI] = x0[S.PSI]
         ep[E.X_REF : E.X_REF + 13] = xref
         ep[E.V_REF] = speed
-        wind = np.asarray(options.get("wind", self.opts.wind), dtype=float)
-        if wind.shape != (3,) or not np.all(np.isfinite(wind)):
-            raise ValueError("options['wind'] must be 3 finite NED components")
+        wind = check_wind(options.get("wind", self.opts.wind), "options['wind']")
         ep[E.WIND_N : E.WIND_N + 3] = wind
-        gust = options.get("gust", self.opts.gusts and spec.task != Task.LANDING)
+        gust = check_flag(
+            "options['gust']", options.get("gust", self.opts.gusts and spec.task != Task.LANDING)
+        )
         if gust:
             ep[E.GUST_T0] = drng.uniform(2.0, 10.0)
             ep[E.GUST_TAU] = drng.uniform(20.0, 100.0) / max(speed, 20.0)
@@ -391,6 +484,7 @@ class AutogyroBatch:
         self.reason[i] = Reason.NONE
         self.success[i] = False
         self.trajectories[i] = [x0[[S.XE, S.YE, S.ZE]].copy()]
+        self.was_reset[i] = True
         core.observe_batch(
             np.array([i]),
             self.x,
@@ -474,12 +568,16 @@ class AutogyroBatch:
 
 
 def sequence_of(value: Any, n: int, name: str) -> Sequence[Any]:
-    """Broadcast a per-env argument (None, a scalar or a list of n) to a list of n."""
-    if value is None or isinstance(value, (int, np.integer, dict)):
-        if isinstance(value, (int, np.integer)):
-            return [int(value) + i for i in range(n)]
-        return [value] * n
+    """Broadcast a per-env seed (None, an int or a list of n ints or Nones) to a list of n."""
+    if value is None:
+        return [None] * n
+    if isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)):
+        return [_seed_value(value, name) + i for i in range(n)]
+    if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, Sequence | np.ndarray):
+        raise ValueError(
+            f"{name} must be None, an int >= 0 or a list of {n} of them, got {value!r}"
+        )
     vals = list(value)
     if len(vals) != n:
-        raise ValueError(f"{name} must have {n} entries, got {len(vals)}")
-    return vals
+        raise ValueError(f"{name} must have {n} entries (one per env), got {len(vals)}")
+    return [None if v is None else _seed_value(v, f"{name}[{k}]") for k, v in enumerate(vals)]

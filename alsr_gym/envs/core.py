@@ -56,7 +56,7 @@ class Reason(IntEnum):
 
 REASON_TEXT = {
     Reason.NONE: "",
-    Reason.DIVERGED: "simulation diverged (non-finite state)",
+    Reason.DIVERGED: "diverged",
     Reason.GROUND_STRIKE: "ground strike",
     Reason.ROTOR_SPEED_LOSS: "rotor-speed loss",
     Reason.ROTOR_OVERSPEED: "rotor overspeed",
@@ -239,6 +239,28 @@ def _wind(x: np.ndarray, ep: np.ndarray, mem: np.ndarray, out: np.ndarray, cbn: 
         out[0] += vn
         out[1] += ve
         out[2] += vd
+
+
+# A state beyond these is the integrator blowing up, not flight: the envelope ends an
+# episode at 100 m/s airspeed and 1.5 x the nominal rotor speed, and one control step
+# cannot carry a flying aircraft from there to 500 m/s, 50 rad/s body rates, 5 x the
+# nominal rotor speed or a rotor turning backwards.
+DIVERGED_SPEED = 500.0
+DIVERGED_RATE = 50.0
+DIVERGED_OMEGA = 5.0
+
+
+@nb.njit(cache=True)
+def _unphysical(x: np.ndarray, omega_nom: float) -> bool:
+    v2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
+    return (
+        v2 > DIVERGED_SPEED * DIVERGED_SPEED
+        or abs(x[3]) > DIVERGED_RATE
+        or abs(x[4]) > DIVERGED_RATE
+        or abs(x[5]) > DIVERGED_RATE
+        or x[12] < 0.0
+        or x[12] > DIVERGED_OMEGA * omega_nom
+    )
 
 
 @nb.njit(cache=True)
@@ -469,6 +491,10 @@ def _step_one(
                 why = Reason.GROUND_STRIKE
             else:
                 why = _envelope(x[i], vair, alpha, cfg[Cfg.OMEGA_NOM])
+        if _unphysical(xn, cfg[Cfg.OMEGA_NOM]):
+            # finite but blown up: its own reason, never a touchdown or a recovery
+            why = Reason.DIVERGED
+            ok = False
     crash = why != Reason.NONE and why != Reason.RECOVERED and why != Reason.TOUCHDOWN
     if crash:
         terms[i, 6] = -1.0

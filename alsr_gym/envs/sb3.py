@@ -25,8 +25,10 @@ class AutogyroSB3VecEnv(VecEnv):
     def __init__(self, task: str, num_envs: int = 8, seed: int = 0, **kwargs: Any) -> None:
         kwargs.setdefault("max_episode_steps", TASKS[task].max_episode_steps)
         self.options = make_options(task, kwargs)
-        self.batch = AutogyroBatch(self.options, num_envs)
+        self.batch = AutogyroBatch(self.options, num_envs)  # checks num_envs
+        num_envs = self.batch.n
         k = len(self.batch.action_idx)
+        self.render_mode = None
         super().__init__(
             num_envs,
             gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (N_OBS,), np.float64),
@@ -85,22 +87,51 @@ class AutogyroSB3VecEnv(VecEnv):
         pass
 
     def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
-        return [getattr(self, attr_name, None) for _ in self._indices(indices)]
+        if not hasattr(self, attr_name):
+            raise AttributeError(f"{type(self).__name__} has no attribute {attr_name!r}")
+        return [getattr(self, attr_name) for _ in self.env_indices(indices)]
 
     def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        if len(self.env_indices(indices)) != self.num_envs:
+            raise ValueError(
+                f"set_attr({attr_name!r}) sets an attribute of the whole batch; it cannot "
+                "apply to some envs only (indices must be None or every env)"
+            )
         setattr(self, attr_name, value)
 
     def env_method(
         self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any
     ) -> list[Any]:
-        return [getattr(self, method_name)(*args, **kwargs) for _ in self._indices(indices)]
+        """Per-env methods: ``reset`` (that env only; returns its observation) and
+        ``episode_metrics``; anything else is an AttributeError."""
+        idx = self.env_indices(indices)
+        if method_name == "reset":
+            out = []
+            for i in idx:
+                self.batch.reset_env(i, *args, **kwargs)
+                self._episode_returns[i] = 0.0
+                self._episode_lengths[i] = 0
+                out.append(self.batch.obs[i].astype(np.float32))
+            return out
+        if method_name == "episode_metrics":
+            return [self.batch.metrics(i) for i in idx]
+        raise AttributeError(
+            f"{type(self).__name__} has no per-env method {method_name!r} "
+            "(per-env methods: reset, episode_metrics)"
+        )
 
     def env_is_wrapped(self, wrapper_class: Any, indices: Any = None) -> list[bool]:
-        return [False for _ in self._indices(indices)]
+        return [False for _ in self.env_indices(indices)]
 
-    def _indices(self, indices: Any) -> Sequence[int]:
+    def env_indices(self, indices: Any) -> Sequence[int]:
+        """SB3's ``indices`` argument (None, an int or a list) as a checked list."""
         if indices is None:
             return range(self.num_envs)
-        if isinstance(indices, int):
-            return [indices]
-        return list(indices)
+        idx = [indices] if isinstance(indices, (int, np.integer)) else list(indices)
+        for i in idx:
+            if (isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer))
+                    or not 0 <= i < self.num_envs):
+                raise ValueError(
+                    f"indices must be env numbers in [0, {self.num_envs}), got {indices!r}"
+                )
+        return [int(i) for i in idx]

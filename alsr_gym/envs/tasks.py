@@ -152,15 +152,59 @@ def sample_initial(
     return x, u, speed
 
 
-def check_initial_state(x: np.ndarray) -> np.ndarray:
-    """Validate an explicit initial state: shape (13,), finite, rotor turning."""
-    x = np.asarray(x, dtype=float)
+# Bounds of an explicit initial state: outside them the env would end the episode at its
+# first step (ground contact at 0.6 m, ceiling and range of the envelope, rotor-speed limits)
+# or the state is not one of this aircraft (airspeed limit 100 m/s plus the largest steady
+# wind, 30 m/s; the Euler kinematics are singular at |theta| = 90 deg).
+STATE_MAX_SPEED = 130.0
+STATE_MAX_RATE = 2.0 * math.pi
+STATE_MAX_RANGE = 8000.0
+STATE_MIN_HEIGHT = 0.6
+STATE_MAX_HEIGHT = 3000.0
+
+
+def check_initial_state(
+    x: np.ndarray, omega_nominal: float | None = None, where: str = "options['state']"
+) -> np.ndarray:
+    """Validate an explicit initial state (13,): finite, inside the bounds above."""
+    try:
+        x = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{where} must be 13 numbers, got {x!r}") from None
     if x.shape != (13,):
-        raise ValueError(f"options['state'] must have shape (13,), got {x.shape}")
+        raise ValueError(f"{where} must have shape (13,), got {x.shape}")
     if not np.all(np.isfinite(x)):
-        raise ValueError("options['state'] must be finite")
+        raise ValueError(f"{where} must be finite, got {x}")
+    vel = x[[S.U, S.V, S.W]]
+    if np.max(np.abs(vel)) > STATE_MAX_SPEED or np.linalg.norm(vel) > STATE_MAX_SPEED:
+        raise ValueError(f"{where}: body velocity {vel} m/s exceeds {STATE_MAX_SPEED} m/s")
+    rates = x[[S.P, S.Q, S.R]]
+    if np.max(np.abs(rates)) > STATE_MAX_RATE:
+        raise ValueError(f"{where}: body rates {rates} rad/s exceed {STATE_MAX_RATE:.3f} rad/s")
+    if abs(x[S.THETA]) >= 0.5 * math.pi:
+        raise ValueError(f"{where}: pitch {x[S.THETA]} rad must be within +-pi/2")
+    if abs(x[S.PHI]) > 2 * math.pi or abs(x[S.PSI]) > 2 * math.pi:
+        raise ValueError(f"{where}: bank and heading must be within +-2 pi rad")
+    if abs(x[S.XE]) > STATE_MAX_RANGE or abs(x[S.YE]) > STATE_MAX_RANGE:
+        raise ValueError(f"{where}: north/east position beyond {STATE_MAX_RANGE} m")
+    h = -x[S.ZE]
+    if h <= STATE_MIN_HEIGHT:
+        raise ValueError(
+            f"{where}: altitude {h} m (z = {x[S.ZE]}) is at or below the ground (the wheels "
+            f"touch at {STATE_MIN_HEIGHT} m; z is positive down)"
+        )
+    if h > STATE_MAX_HEIGHT:
+        raise ValueError(f"{where}: altitude {h} m is above the {STATE_MAX_HEIGHT} m ceiling")
     if x[S.OMEGA] <= 0:
-        raise ValueError("options['state']: the rotor speed must be > 0")
+        raise ValueError(f"{where}: the rotor speed must be > 0, got {x[S.OMEGA]}")
+    if omega_nominal is not None and not (
+        0.5 * omega_nominal <= x[S.OMEGA] <= 1.5 * omega_nominal
+    ):
+        raise ValueError(
+            f"{where}: rotor speed {x[S.OMEGA]} rad/s outside the "
+            f"{0.5 * omega_nominal:.1f}-{1.5 * omega_nominal:.1f} rad/s the env flies in "
+            "(rotor-speed loss and overspeed limits)"
+        )
     return x
 
 

@@ -26,8 +26,8 @@ class AutogyroVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
     def __init__(self, task: str, num_envs: int = 1, **kwargs: Any) -> None:
         kwargs.pop("render_mode", None)
         self.options = make_options(task, kwargs)
-        self.num_envs = int(num_envs)
-        self.batch = AutogyroBatch(self.options, self.num_envs)
+        self.batch = AutogyroBatch(self.options, num_envs)  # checks num_envs
+        self.num_envs = self.batch.n
         k = len(self.batch.action_idx)
         self.single_action_space = gym.spaces.Box(-1.0, 1.0, (k,), np.float32)
         self.single_observation_space = gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (N_OBS,), np.float64)
@@ -45,7 +45,17 @@ class AutogyroVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
             seed = int(np.random.SeedSequence().generate_state(1)[0] >> 1)
         seeds = sequence_of(seed, self.num_envs, "seed")
         self._seed_counter = 0
+        if options is not None and not isinstance(options, dict):
+            raise ValueError(f"reset options must be a dict, got {type(options).__name__}")
         mask = None if options is None else options.get("reset_mask")
+        if mask is not None:
+            m = np.asarray(mask)
+            if m.shape != (self.num_envs,) or m.dtype != np.bool_:
+                raise ValueError(
+                    f"options['reset_mask'] must be {self.num_envs} booleans (one per env), "
+                    f"got {mask!r}"
+                )
+            mask = m
         opts = None if options is None else {k: v for k, v in options.items() if k != "reset_mask"}
         for i in range(self.num_envs):
             if mask is None or mask[i]:
