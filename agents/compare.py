@@ -43,9 +43,9 @@ def make_controller(kind: str, task: str, checkpoints: Path) -> Any | None:
     from .ppo import PPOPolicy
 
     folder = checkpoints / (f"ppo_{task.lower()}" if kind == "ppo" else f"residual_{task.lower()}")
-    if not (folder / "model.zip").exists():
+    if not folder.exists():
         return None
-    return PPOPolicy.load(folder)
+    return PPOPolicy.load(folder)  # a folder that is there but unusable is an error
 
 
 def _task_metric(task: str, r: dict[str, Any]) -> str:
@@ -306,6 +306,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--merge", nargs="+", default=None, metavar="DIR",
                    help="combine finished comparison folders into --out instead of running")
     args = p.parse_args(argv)
+    if args.cases is not None and not 1 <= args.cases <= 1000:
+        p.error(f"--cases must be in [1, 1000] (the size of the evaluation sets), got {args.cases}")
+    ckdir = Path(args.checkpoints)
+    if any(k in ("ppo", "residual") for k in args.controllers) and not ckdir.is_dir():
+        p.error(f"--checkpoints {ckdir}: no such folder (needed for the ppo and residual "
+                "controllers; choose others with --controllers)")
+    for d in args.merge or []:
+        if not (Path(d) / "comparison.csv").exists():
+            p.error(f"--merge {d}: no comparison.csv there")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     if args.merge:
@@ -313,14 +322,18 @@ def main(argv: list[str] | None = None) -> int:
         print(f"wrote {out / 'comparison.md'}")
         return 0
     t0 = time.perf_counter()
-    rows = compare(
-        out,
-        tuple(args.tasks),
-        tuple(args.levels),
-        args.cases,
-        tuple(args.controllers),
-        Path(args.checkpoints),
-    )
+    try:
+        rows = compare(
+            out,
+            tuple(args.tasks),
+            tuple(args.levels),
+            args.cases,
+            tuple(args.controllers),
+            ckdir,
+        )
+    except (OSError, ValueError) as e:  # an unusable checkpoint
+        print(f"agents.compare: error: {e}", file=sys.stderr)
+        return 2
     if not args.no_plots:
         plots(
             out,

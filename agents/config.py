@@ -7,6 +7,7 @@ checkpoint always says what produced it.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -40,20 +41,51 @@ class PPOConfig:
 
     def __post_init__(self) -> None:
         if self.task not in ("Stabilize", "Recovery", "Landing"):
-            raise ValueError(f"unknown task {self.task!r}")
-        for name in (
-            "n_envs",
-            "n_steps",
-            "batch_size",
-            "n_epochs",
-            "total_timesteps",
-            "eval_freq",
-            "eval_cases",
-        ):
-            if getattr(self, name) < 1:
-                raise ValueError(f"PPOConfig.{name} must be >= 1")
+            raise ValueError(f"PPOConfig.task: unknown task {self.task!r}")
+        for name, lo, hi in _INT_RANGES:
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int):
+                raise TypeError(f"PPOConfig.{name} must be an int, got {v!r}")
+            if not lo <= v <= hi:
+                raise ValueError(f"PPOConfig.{name} must be in [{lo}, {hi}], got {v}")
+        for name, flo, fhi, lo_open in _FLOAT_RANGES:
+            f = getattr(self, name)
+            if isinstance(f, bool) or not isinstance(f, (int, float)):
+                raise TypeError(f"PPOConfig.{name} must be a number, got {f!r}")
+            if not (math.isfinite(f) and (flo < f if lo_open else flo <= f) and f <= fhi):
+                bounds = f"{'(' if lo_open else '['}{flo}, {fhi}]"
+                raise ValueError(f"PPOConfig.{name} must be in {bounds}, got {f!r}")
+        for name in ("version", "eval_turbulence"):
+            if not isinstance(getattr(self, name), str):
+                raise TypeError(f"PPOConfig.{name} must be a string, got {getattr(self, name)!r}")
+        if self.eval_turbulence not in ("none", "light", "moderate", "severe"):
+            raise ValueError(
+                "PPOConfig.eval_turbulence must be none, light, moderate or severe, "
+                f"got {self.eval_turbulence!r}"
+            )
+        if not isinstance(self.residual, bool):
+            raise TypeError(f"PPOConfig.residual must be True or False, got {self.residual!r}")
+        arch = self.net_arch
+        if (not isinstance(arch, tuple) or not arch
+                or any(isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 4096
+                       for n in arch)):
+            raise ValueError(
+                f"PPOConfig.net_arch must be a non-empty list of layer sizes in [1, 4096], "
+                f"got {arch!r}"
+            )
+        if not isinstance(self.env_kwargs, dict):
+            raise TypeError(f"PPOConfig.env_kwargs must be a dict, got {self.env_kwargs!r}")
+        from alsr_gym.envs.batch import make_options
+
+        try:
+            make_options(self.task, self.env_kwargs)
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"PPOConfig.env_kwargs: {e}") from None
         if (self.n_envs * self.n_steps) % self.batch_size:
-            raise ValueError("PPOConfig.batch_size must divide n_envs * n_steps")
+            raise ValueError(
+                f"PPOConfig.batch_size ({self.batch_size}) must divide n_envs * n_steps "
+                f"({self.n_envs} * {self.n_steps})"
+            )
 
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)
@@ -62,9 +94,40 @@ class PPOConfig:
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> PPOConfig:
+        if not isinstance(d, dict):
+            raise TypeError(f"a PPOConfig is a JSON object, got {type(d).__name__}")
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(d) - names)
+        if unknown:
+            raise ValueError(f"unknown PPOConfig field(s) {unknown}")
         d = dict(d)
-        d["net_arch"] = tuple(d["net_arch"])
+        if isinstance(d.get("net_arch"), list):
+            d["net_arch"] = tuple(d["net_arch"])
         return cls(**d)
+
+
+# (name, low, high): integer fields and their ranges
+_INT_RANGES = (
+    ("n_envs", 1, 4096),
+    ("n_steps", 1, 1_000_000),
+    ("batch_size", 2, 10_000_000),  # advantage normalisation needs two samples
+    ("n_epochs", 1, 1000),
+    ("total_timesteps", 1, 10**12),
+    ("eval_freq", 1, 10**12),
+    ("eval_cases", 1, 1000),  # the size of the fixed evaluation sets
+)
+# (name, low, high, low excluded): real-valued fields
+_FLOAT_RANGES = (
+    ("learning_rate", 0.0, 1.0, True),
+    ("gamma", 0.0, 1.0, True),
+    ("gae_lambda", 0.0, 1.0, False),
+    ("clip_range", 0.0, 1.0, True),
+    ("ent_coef", 0.0, 1.0, False),
+    ("vf_coef", 0.0, 10.0, False),
+    ("max_grad_norm", 0.0, 1e6, True),
+    ("log_std_init", -20.0, 2.0, False),  # SB3 clamps log std to [-20, 2]
+    ("residual_scale", 0.0, 2.0, True),  # actions are in [-1, 1]
+)
 
 
 CONFIGS: dict[str, PPOConfig] = {

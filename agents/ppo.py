@@ -4,10 +4,10 @@ model, evaluation on the fixed sets during training, checkpoints, resume and Ten
 Output folder layout::
 
     OUT/config.json         the PPOConfig, seed, versions
-    OUT/model.zip           final (or interrupted) model
-    OUT/vecnormalize.pkl    observation-normalisation statistics for model.zip
-    OUT/best/               best model on the fixed evaluation cases so far
-    OUT/checkpoints/        periodic checkpoints (model + statistics)
+    OUT/model/              final (or interrupted) checkpoint: weights, optimizer state and
+                            normalisation statistics, no pickle (see agents.checkpoint)
+    OUT/best/               best checkpoint on the fixed evaluation cases so far
+    OUT/checkpoints/step_N  periodic checkpoints
     OUT/learning_curve.csv  timesteps, wall time, eval success, eval return
     OUT/tb/                 TensorBoard logs
 """
@@ -17,7 +17,9 @@ from __future__ import annotations
 import csv
 import json
 import os
+import shutil
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -85,28 +87,109 @@ class PPOPolicy:
 
     @classmethod
     def load(cls, folder: str | Path, which: str = "model") -> PPOPolicy:
-        """Load ``folder/model.zip`` (or ``best/model.zip`` with ``which="best"``)."""
-        import pickle
+        """Load a checkpoint: ``folder/model`` of a run folder (``which="best"``:
+        ``folder/best``), or ``folder`` itself when it is a checkpoint folder.
 
-        from stable_baselines3 import PPO
+        Nothing from the files is executed (see :mod:`agents.checkpoint`). Raises
+        FileNotFoundError when there is no checkpoint and
+        :class:`~agents.checkpoint.CheckpointError` (a ValueError) when it is unusable.
+        """
+        from . import checkpoint, sb3_state
 
+        if which not in WHICH:
+            raise ValueError(f"which must be one of {WHICH}, got {which!r}")
         folder = Path(folder)
-        sub = folder / "best" if which == "best" else folder
-        model = PPO.load(sub / "model.zip", device="cpu")
-        with open(sub / "vecnormalize.pkl", "rb") as f:
-            vn = pickle.load(f)
-        # checkpoints and best/ live inside the run folder, next to its config.json
-        cfg_path = next(p / "config.json" for p in (folder, *folder.parents)
-                        if (p / "config.json").exists())
-        cfg = json.loads(cfg_path.read_text())["config"]
-        scale = cfg["residual_scale"] if cfg.get("residual") else None
-        return cls(model, vn.obs_rms, vn.clip_obs, vn.epsilon, scale, cfg["task"])
+        if not folder.is_dir():
+            raise FileNotFoundError(f"{folder}: no such checkpoint or run folder")
+        if (folder / checkpoint.MANIFEST).exists():
+            if which != "model":
+                raise ValueError(f"{folder} is a checkpoint folder; which={which!r} applies "
+                                 "to run folders")
+            sub = folder
+        else:
+            sub = folder / which
+            if not sub.exists() and not checkpoint.prev_path(sub).exists():
+                checkpoint.read(folder)  # a pickle checkpoint gets its own message
+        ck = checkpoint.read(sub)
+        cfg = sb3_state.config_of(ck)
+        run_cfg = folder / "config.json"
+        if sub != folder and run_cfg.exists():
+            try:
+                run_task = json.loads(run_cfg.read_text())["config"]["task"]
+            except (ValueError, KeyError, TypeError) as e:
+                raise checkpoint.CheckpointError(f"{run_cfg}: unreadable ({e})") from None
+            if run_task != ck.task:
+                raise checkpoint.CheckpointError(
+                    f"{sub} is a {ck.task} checkpoint but its run folder's config.json says "
+                    f"{run_task}; refusing the mismatch"
+                )
+        norm = sb3_state.normalizer(ck)
+        policy = sb3_state.build_policy(cfg)
+        sb3_state.load_policy_weights(policy, ck)
+        policy.set_training_mode(False)
+        rms = _Stats(norm["obs_rms"]["mean"], norm["obs_rms"]["var"])
+        scale = cfg.residual_scale if cfg.residual else None
+        return cls(policy, rms, norm["clip_obs"], norm["epsilon"], scale, cfg.task)
 
 
-def _save(model: Any, venv: Any, folder: Path) -> None:
-    folder.mkdir(parents=True, exist_ok=True)
-    model.save(folder / "model.zip")
-    venv.save(str(folder / "vecnormalize.pkl"))
+@dataclass(frozen=True)
+class _Stats:
+    mean: np.ndarray
+    var: np.ndarray
+
+
+WHICH = ("model", "best")
+MAX_SEED = 2**31 - 4096  # env i of a run is seeded seed + i
+
+
+RUN_ITEMS = ("config.json", "learning_curve.csv", "model", "best", "checkpoints", "tb")
+
+# a resumed run must keep what defines the network, its inputs and outputs
+_SAME_ON_RESUME = ("task", "net_arch", "residual", "residual_scale", "env_kwargs")
+
+
+def prepare_out(out: Path, resume: Path | None, overwrite: bool) -> None:
+    """Refuse to write into a folder that holds files, unless resuming it or overwriting."""
+    if out.exists() and not out.is_dir():
+        raise FileExistsError(f"--out {out} is a file, not a folder")
+    if not out.exists() or not any(out.iterdir()):
+        out.mkdir(parents=True, exist_ok=True)
+        return
+    if resume is not None and (
+        out.resolve() == resume.resolve() or out.resolve() in resume.resolve().parents
+    ):
+        return
+    present = sorted(p.name for p in out.iterdir())
+    if not overwrite:
+        raise FileExistsError(
+            f"--out {out} already holds {present[:6]}; pass --resume {out} to continue that "
+            "run, --overwrite to replace it, or choose a new folder"
+        )
+    if not (out / "config.json").exists():
+        raise FileExistsError(
+            f"--overwrite: {out} holds {present[:6]} but no config.json, so it is not a run "
+            "folder; refusing to delete anything in it"
+        )
+    for name in RUN_ITEMS:
+        for p in (out / name, out / f".{name}.prev"):
+            if p.is_dir():
+                shutil.rmtree(p)
+            elif p.exists():
+                p.unlink()
+
+
+def check_resumable(config: PPOConfig, saved: PPOConfig, where: Path) -> list[str]:
+    """Raise if ``config`` changes what the checkpoint's network is; list other changes."""
+    now, then = config.to_dict(), saved.to_dict()
+    bad = [k for k in _SAME_ON_RESUME if now[k] != then[k]]
+    if bad:
+        diff = ", ".join(f"{k} {then[k]!r} -> {now[k]!r}" for k in bad)
+        raise ValueError(f"cannot resume {where} with a different {diff}")
+    return [f"{k} {then[k]!r} -> {now[k]!r}" for k in now if now[k] != then[k]]
+
+
+def _next_multiple(n: int, every: int) -> int:
+    return (n // every + 1) * every
 
 
 def train(
@@ -116,72 +199,99 @@ def train(
     *,
     resume: str | Path | None = None,
     timesteps: int | None = None,
+    overwrite: bool = False,
     progress_bar: bool = True,
     verbose: int = 0,
 ) -> dict[str, Any]:
     """Train PPO on ``config.task``; Ctrl-C saves a checkpoint and returns.
 
-    Returns a summary dict (timesteps, wall time, final evaluation).
+    ``out`` must be new or empty, the folder being resumed, or ``overwrite`` must be set.
+    ``resume`` is a run folder (its newest usable checkpoint is used) or a checkpoint
+    folder; ``timesteps`` are added to its count. Returns a summary dict (timesteps, wall
+    time, whether interrupted).
     """
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from . import checkpoint, sb3_state
+
+    if timesteps is not None and (
+        isinstance(timesteps, bool) or not isinstance(timesteps, int) or timesteps < 1
+    ):
+        raise ValueError(f"timesteps must be an int >= 1, got {timesteps!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < MAX_SEED:
+        raise ValueError(f"seed must be an int in [0, {MAX_SEED}), got {seed!r}")
+    run_dir = Path(out)
+    resume_path = Path(resume) if resume is not None else None
+    ck = checkpoint.latest(resume_path) if resume_path is not None else None
+    if ck is not None:
+        changed = check_resumable(config, sb3_state.config_of(ck), ck.path)
+        for note in ck.notes:
+            print(f"resume: {note}", flush=True)
+        print(
+            f"resume: from {ck.path} at {ck.num_timesteps} steps"
+            + (f" (changed: {'; '.join(changed)})" if changed else ""),
+            flush=True,
+        )
+    prepare_out(run_dir, resume_path, overwrite)
     torch.set_num_threads(1)
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    total = int(timesteps or config.total_timesteps)
-    venv = make_vec_env(config, seed)
-    if resume is not None:
-        venv = VecNormalize.load(str(Path(resume) / "vecnormalize.pkl"), venv)
-        venv.training = True
-        model = PPO.load(Path(resume) / "model.zip", env=venv, device="cpu")
-    else:
-        venv = VecNormalize(
-            venv, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=config.gamma
-        )
-        model = PPO(
-            "MlpPolicy",
-            venv,
-            n_steps=config.n_steps,
-            batch_size=config.batch_size,
-            n_epochs=config.n_epochs,
-            learning_rate=config.learning_rate,
-            gamma=config.gamma,
-            gae_lambda=config.gae_lambda,
-            clip_range=config.clip_range,
-            ent_coef=config.ent_coef,
-            vf_coef=config.vf_coef,
-            max_grad_norm=config.max_grad_norm,
-            seed=seed,
-            device="cpu",
-            verbose=verbose,
-            tensorboard_log=str(out / "tb"),
-            policy_kwargs={"net_arch": list(config.net_arch), "log_std_init": config.log_std_init},
-        )
-    meta = {
+    total = config.total_timesteps if timesteps is None else timesteps
+    venv = VecNormalize(
+        make_vec_env(config, seed), norm_obs=True, norm_reward=True, clip_obs=10.0,
+        gamma=config.gamma,
+    )
+    model = PPO(
+        "MlpPolicy",
+        venv,
+        n_steps=config.n_steps,
+        batch_size=config.batch_size,
+        n_epochs=config.n_epochs,
+        learning_rate=config.learning_rate,
+        gamma=config.gamma,
+        gae_lambda=config.gae_lambda,
+        clip_range=config.clip_range,
+        ent_coef=config.ent_coef,
+        vf_coef=config.vf_coef,
+        max_grad_norm=config.max_grad_norm,
+        seed=seed,
+        device="cpu",
+        verbose=verbose,
+        tensorboard_log=str(run_dir / "tb"),
+        policy_kwargs={"net_arch": list(config.net_arch), "log_std_init": config.log_std_init},
+    )
+    if ck is not None:
+        sb3_state.apply_normalizer(sb3_state.normalizer(ck), venv)
+        sb3_state.load_policy_weights(model.policy, ck)
+        sb3_state.load_optimizer(model.policy.optimizer, ck)
+        model.num_timesteps = ck.num_timesteps
+        model._n_updates = int(ck.manifest.get("n_updates", 0))
+    meta: dict[str, Any] = {
         "config": config.to_dict(),
         "seed": seed,
-        "resumed_from": str(resume) if resume else None,
+        "resumed_from": str(ck.path) if ck is not None else None,
         "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
     }
-    (out / "config.json").write_text(json.dumps(meta, indent=1))
-    curve_path = out / "learning_curve.csv"
-    new_curve = not curve_path.exists() or resume is None
+    checkpoint.write_json_atomic(run_dir / "config.json", meta)
+    curve_path = run_dir / "learning_curve.csv"
+    new_curve = not curve_path.exists() or ck is None
     t_start = time.perf_counter()
-    best = {"score": -np.inf}
+    # the best score so far survives a resume into the same folder
+    best = {"score": checkpoint.score_of(run_dir / "best")}
+
+    def save(folder: Path, score: float | None = None) -> None:
+        sb3_state.save(folder, model, venv, config, seed, score)
 
     class FixedSetEval(BaseCallback):
         """Evaluate on the fixed cases every ``eval_freq`` steps; keep the best model."""
 
-        def __init__(self) -> None:
-            super().__init__()
-            self.next_eval = config.eval_freq
+        def _on_training_start(self) -> None:
+            self.next_eval = _next_multiple(self.num_timesteps, config.eval_freq)
 
         def _on_step(self) -> bool:
             if self.num_timesteps >= self.next_eval:
-                self.next_eval += config.eval_freq
+                self.next_eval = _next_multiple(self.num_timesteps, config.eval_freq)
                 self._evaluate()
             return True
 
@@ -211,12 +321,12 @@ def train(
                 round(ret, 3),
             ]
             with open(curve_path, "a", newline="") as f:
-                csv.writer(f).writerow(row)
+                f.write(",".join(str(v) for v in row) + "\n")  # one write per row
             self.logger.record("eval/success", s.success)
             self.logger.record("eval/return", ret)
             if score > best["score"]:
                 best["score"] = score
-                _save(self.model, venv, out / "best")
+                save(run_dir / "best", score)
             if verbose or os.environ.get("ALSR_VERBOSE"):
                 print(
                     f"eval at {self.num_timesteps}: success {s.success:.2f}, return {ret:.1f}",
@@ -227,12 +337,14 @@ def train(
         def __init__(self, every: int) -> None:
             super().__init__()
             self.every = every
-            self.next = every
+
+        def _on_training_start(self) -> None:
+            self.next = _next_multiple(self.num_timesteps, self.every)
 
         def _on_step(self) -> bool:
             if self.num_timesteps >= self.next:
-                self.next += self.every
-                _save(self.model, venv, out / "checkpoints" / f"step_{self.num_timesteps}")
+                self.next = _next_multiple(self.num_timesteps, self.every)
+                save(run_dir / "checkpoints" / f"step_{self.num_timesteps}")
             return True
 
     if new_curve:
@@ -246,16 +358,24 @@ def train(
             total_timesteps=total,
             callback=[evaluator, Checkpoint(config.eval_freq * 2)],
             progress_bar=progress_bar,
-            reset_num_timesteps=resume is None,
+            reset_num_timesteps=ck is None,
             tb_log_name="ppo",
         )
     except KeyboardInterrupt:
         interrupted = True
         print("interrupted: saving a checkpoint", flush=True)
     wall = time.perf_counter() - t_start
-    _save(model, venv, out)
+    # a second Ctrl-C waits for this save (the previous checkpoint is kept until it is done)
+    with checkpoint.sigint_deferred(reraise=False, what="the final checkpoint") as held:
+        save(run_dir / "model")
+    if held.hits:
+        interrupted = True
     if not interrupted:
-        evaluator._evaluate()
+        try:
+            evaluator._evaluate()
+        except KeyboardInterrupt:
+            interrupted = True
+            print("interrupted during the final evaluation (the model is saved)", flush=True)
     meta.update(
         {
             "timesteps": int(model.num_timesteps),
@@ -264,5 +384,6 @@ def train(
             "env_steps_per_s": round((model.num_timesteps - start_steps) / max(wall, 1e-9), 1),
         }
     )
-    (out / "config.json").write_text(json.dumps(meta, indent=1))
+    with checkpoint.sigint_deferred(reraise=False, what="config.json"):
+        checkpoint.write_json_atomic(run_dir / "config.json", meta)
     return meta

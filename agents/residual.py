@@ -33,6 +33,17 @@ class ResidualLQRVecEnv(VecEnvWrapper):
         self._obs = np.asarray(obs)
         return obs
 
+    def env_method(
+        self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any
+    ) -> list[Any]:
+        out: list[Any] = self.venv.env_method(method_name, *args, indices=indices, **kwargs)
+        if method_name == "reset":  # a reset env starts its base controller afresh
+            for k, i in enumerate(self.venv.env_indices(indices)):  # type: ignore[attr-defined]
+                self.base[i].reset()
+                if self._obs is not None:
+                    self._obs[i] = out[k]
+        return out
+
     def step_async(self, actions: np.ndarray) -> None:
         assert self._obs is not None, "reset() first"
         acts = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, -1)

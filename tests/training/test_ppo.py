@@ -32,7 +32,8 @@ def test_short_ppo_run_beats_random(tmp_path: Path) -> None:
     )
     meta = train(cfg, seed=1, out=tmp_path, timesteps=250_000, progress_bar=False)
     assert meta["timesteps"] >= 250_000
-    assert (tmp_path / "model.zip").exists() and (tmp_path / "vecnormalize.pkl").exists()
+    assert (tmp_path / "model" / "policy.npz").exists()
+    assert (tmp_path / "model" / "vecnormalize.json").exists()
     ppo = summarize(evaluate(PPOPolicy.load(tmp_path), "Stabilize", "light", 8))
     rnd = summarize(evaluate(RandomPolicy(seed=0), "Stabilize", "light", 8))
     # measured: PPO 6/8 successes, return -208; random 0/8, return -393
@@ -66,13 +67,13 @@ def test_shipped_checkpoint_reproduces_its_metrics(name: str, entry: dict) -> No
 
 @pytest.mark.training
 def test_fixed_seed_reproduces_the_run(tmp_path: Path) -> None:
-    import torch
-    from stable_baselines3 import PPO
+    from agents import checkpoint
 
     cfg = dataclasses.replace(CONFIGS["Recovery"], n_envs=8, n_steps=128, batch_size=512,
                               n_epochs=2, eval_freq=10**9, eval_cases=1)
     for name in ("a", "b"):
         train(cfg, seed=3, out=tmp_path / name, timesteps=2048, progress_bar=False)
-    pa = PPO.load(tmp_path / "a" / "model.zip").policy.state_dict()
-    pb = PPO.load(tmp_path / "b" / "model.zip").policy.state_dict()
-    assert all(torch.equal(pa[k], pb[k]) for k in pa)
+    pa = checkpoint.read(tmp_path / "a" / "model").arrays["policy.npz"]
+    pb = checkpoint.read(tmp_path / "b" / "model").arrays["policy.npz"]
+    assert pa.keys() == pb.keys()
+    assert all(np.array_equal(pa[k], pb[k]) for k in pa)

@@ -1,0 +1,140 @@
+"""Kill a checkpoint save at random moments: the last good checkpoint always survives.
+
+A subprocess saves checkpoints in a loop (``tests.faults.saver``) and is SIGKILLed after a
+random delay, 32 times; after each kill the checkpoint is read back (falling back to the
+previous copy if the kill hit the swap) and must be complete, unmixed, and no older than
+the last save the subprocess reported finished. Then a real training run is SIGKILLed and
+resumed, and one is stopped with two Ctrl-C's.
+"""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import os
+import signal
+import subprocess
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from agents import checkpoint
+
+from .saver import generation
+
+ROOT = Path(__file__).resolve().parents[2]
+KILLS = 32
+SWEEP_SEED = 20261216
+
+
+def _spawn(args: list[str]) -> subprocess.Popen[str]:
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    return subprocess.Popen(
+        [sys.executable, *args], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+        text=True, env=env,
+    )
+
+
+def _wait_for(proc: subprocess.Popen[str], prefix: str, timeout: float) -> list[str]:
+    """Read lines until one starts with ``prefix`` (or fail after ``timeout`` s)."""
+    assert proc.stdout is not None
+    lines: list[str] = []
+    t_end = time.monotonic() + timeout
+    while time.monotonic() < t_end:
+        line = proc.stdout.readline()
+        if not line:
+            break
+        lines.append(line.rstrip())
+        if line.startswith(prefix):
+            return lines
+    proc.kill()
+    raise AssertionError(f"no {prefix!r} within {timeout} s; output: {lines[-20:]}")
+
+
+def test_sigkill_during_saves_never_loses_the_last_good_checkpoint(tmp_path: Path) -> None:
+    rng = np.random.default_rng(SWEEP_SEED)
+    folder = tmp_path / "run"
+    phases: collections.Counter[str] = collections.Counter()
+    lost, fallbacks, last_done = 0, 0, 0
+    for k in range(KILLS):
+        proc = _spawn(["-m", "tests.faults.saver", str(folder), str(k)])
+        lines = _wait_for(proc, "saved", timeout=30.0)  # one complete save first
+        time.sleep(rng.uniform(0.0, 0.25))
+        proc.send_signal(signal.SIGKILL)
+        out, _ = proc.communicate(timeout=30)
+        lines += out.splitlines()
+        done = [int(s.split()[1]) for s in lines if s.startswith("saved ")]
+        last_done = max(done)
+        tail = [s for s in lines if s.startswith(("phase", "saved"))]
+        phases[tail[-1] if tail else "start"] += 1
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                g = generation(checkpoint.read(folder / "model"))
+            except (OSError, checkpoint.CheckpointError):
+                lost += 1
+                continue
+        fallbacks += bool(caught)
+        # the surviving one is the last completed save or the one being committed
+        if g not in (last_done, last_done + 1):
+            lost += 1
+    print(f"\nkill sweep: {KILLS} kills, {lost} checkpoints lost, {fallbacks} fallbacks to "
+          f"the previous copy, last save {last_done}; kill landed after: {dict(phases)}")
+    assert lost == 0
+    # the kills landed inside the save, not only between saves
+    assert sum(n for p, n in phases.items() if p.startswith("phase")) >= KILLS // 2
+
+
+TINY = dict(n_envs=4, n_steps=64, batch_size=128, n_epochs=1, eval_freq=256, eval_cases=1,
+            env_kwargs={"turbulence": "none"})
+
+
+def _train_cmd(out: Path, steps: int) -> list[str]:
+    sets = [f"--set=n_steps={TINY['n_steps']}", f"--set=batch_size={TINY['batch_size']}",
+            "--set=n_epochs=1", '--set=env_kwargs={"turbulence": "none"}']
+    return ["train.py", "--task", "Stabilize", "--timesteps", str(steps), "--n-envs", "4",
+            "--eval-freq", "256", "--eval-cases", "1", "--out", str(out), "--no-progress",
+            "--verbose", "0", *sets]
+
+
+def test_sigkill_during_training_then_resume(tmp_path: Path) -> None:
+    """Killed at a random moment after its first checkpoint, a run resumes from the newest
+    usable one."""
+    from agents.config import CONFIGS
+    from agents.ppo import train
+
+    rng = np.random.default_rng(SWEEP_SEED + 1)
+    out = tmp_path / "run"
+    proc = _spawn(_train_cmd(out, 10**7))
+    t_end = time.monotonic() + 120
+    while not (out / "checkpoints").exists() and time.monotonic() < t_end:
+        time.sleep(0.05)
+    assert (out / "checkpoints").exists(), "no periodic checkpoint within 120 s"
+    time.sleep(rng.uniform(0.0, 1.5))
+    proc.send_signal(signal.SIGKILL)
+    proc.communicate(timeout=30)
+    ck = checkpoint.latest(out)
+    cfg = dataclasses.replace(CONFIGS["Stabilize"], **TINY)  # type: ignore[arg-type]
+    meta = train(cfg, 0, out, resume=out, timesteps=256, progress_bar=False)
+    assert meta["timesteps"] >= ck.num_timesteps + 256
+    assert checkpoint.read(out / "model").num_timesteps == meta["timesteps"]
+
+
+def test_two_ctrl_c_still_leave_a_model(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    proc = _spawn(_train_cmd(out, 10**7))
+    t_end = time.monotonic() + 120
+    while not (out / "learning_curve.csv").exists() and time.monotonic() < t_end:
+        time.sleep(0.05)
+    time.sleep(1.0)  # training under way, no checkpoint of model/ yet
+    proc.send_signal(signal.SIGINT)
+    time.sleep(0.01)
+    proc.send_signal(signal.SIGINT)
+    out_text, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 130, out_text[-2000:]
+    ck = checkpoint.read(out / "model")
+    assert ck.num_timesteps > 0
+    assert "interrupt" in out_text
