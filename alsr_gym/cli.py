@@ -102,21 +102,52 @@ def _report(args: argparse.Namespace) -> int:
 def _calibrate(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
-    from .analysis.calibrate import DEFAULT_UNKNOWNS, calibrate, print_progress
+    from .analysis.calibrate import (
+        DEFAULT_UNKNOWNS,
+        IDENTIFIABLE_UNKNOWNS,
+        calibrate,
+        full_physics_start,
+        print_progress,
+    )
 
-    base = preset("alsr_av_section5")
-    base = replace(
-        base,
-        options=replace(
-            base.options,
-            inflow="paper" if args.variant == "paper" else "live",
-            profile_drag="collective",
-        ),
-    )
-    res = calibrate(
-        base, DEFAULT_UNKNOWNS, progress=print_progress, max_evaluations=args.max_evaluations
-    )
+    if args.physics == "full":
+        base = full_physics_start(args.variant)
+        unknowns = IDENTIFIABLE_UNKNOWNS
+    else:
+        base = preset("alsr_av_section5")
+        base = replace(
+            base,
+            options=replace(
+                base.options,
+                inflow="paper" if args.variant == "paper" else "live",
+                profile_drag="collective",
+            ),
+        )
+        unknowns = DEFAULT_UNKNOWNS
+    res = calibrate(base, unknowns, progress=print_progress, max_evaluations=args.max_evaluations)
     print(res.report())
+    if args.json:
+        import json
+
+        with open(args.json, "w") as fh:
+            json.dump(
+                {
+                    "variant": args.variant,
+                    "physics": args.physics,
+                    "values": res.values,
+                    "residuals": res.residuals,
+                    "uncertainty": res.uncertainty,
+                    "singular_values": res.singular_values,
+                    "at_bounds": res.at_bounds,
+                    "unconstrained": res.unconstrained,
+                    "constraints": res.constraints,
+                    "cost": res.cost,
+                    "evaluations": res.evaluations,
+                    "success": res.success,
+                },
+                fh,
+                indent=1,
+            )
     return 0 if res.success else 1
 
 
@@ -132,8 +163,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     rep.add_argument("--out", required=True, help="output folder")
     rep.add_argument("--variant", default="both", choices=["paper", "live", "both"])
     rep.add_argument("--no-figures", action="store_true", help="tables and JSON only")
-    cal = sub.add_parser("calibrate", help="fit a preset to Tables 1 and 2")
+    cal = sub.add_parser("calibrate", help="fit a preset to the paper's published numbers")
     cal.add_argument("--variant", default="paper", choices=["paper", "live"])
+    cal.add_argument(
+        "--physics",
+        default="v0",
+        choices=["v0", "full"],
+        help="v0: the published presets' model; full: every physics option on, "
+        "physical start, identifiable unknowns only",
+    )
+    cal.add_argument("--json", default=None, help="also write the result as JSON here")
     cal.add_argument("--max-evaluations", type=int, default=3000)
     args = parser.parse_args(argv)
     if args.command is None:

@@ -1,14 +1,25 @@
-"""Fit chosen unknown parameters, within physical bounds, to the paper's tables.
+"""Fit chosen unknown parameters, within physical bounds, to every published number.
 
 Residuals (each divided by the paper's tolerance, so 1 means "at the tolerance"):
 
 - Table 1, at each of the three airspeeds: theta, theta_0, A1, B1 over 0.5 deg, and
   T_prop over 3 % of the paper's value;
 - Table 2, at 53 m/s: real and imaginary parts of each of the six modes over
-  10 % of |lambda_paper|.
+  10 % of |lambda_paper|;
+- Tables 4-6 (autogyro rows), at each trim: dp/dt per deg of A1, dq/dt per deg of B1,
+  dr/dt per deg of rudder over 10 %; the 34 m/s elevator value over 15 %;
+- Fig. 2: the sign of the nonlinear model's rotor-speed change 1 s after a +0.25 deg
+  collective step from each trim, as a one-sided residual that is zero once the sign is
+  right by :data:`FIG2_MARGIN`;
+- physical constraints as one-sided penalties (:func:`physical_constraints`): a rigid
+  body's inertia with the rotor's and the fuselage's height spread, and a rotor polar
+  inertia no less than its blades' plus a hub's.
 
 Each target group has a weight. The solver is bounded least squares; each evaluation
 re-trims the three points (warm-started from the last evaluation) and re-linearises.
+The result carries the local uncertainty of each parameter (from the residual Jacobian,
+in the sense "the change that moves the residuals by one tolerance unit"), the singular
+values of the scaled Jacobian and the parameters the data leave unconstrained.
 """
 
 from __future__ import annotations
@@ -17,17 +28,39 @@ import math
 import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 from scipy import optimize
 
+from ..dynamics import ControlIdx as C
+from ..dynamics import StateIdx as S
+from ..dynamics import rk4_step
 from ..params import AircraftParams
 from .linearize import linearize
 from .modes import MODE_NAMES, modes
-from .paper import TABLE1, TABLE2, TABLE2_AIRSPEED
-from .trim import trim
+from .paper import (
+    CONTROL_TABLE,
+    ELEVATOR_34,
+    FIG2_SIGNS,
+    FIG2_STEP_DEG,
+    FIG2_WINDOW,
+    TABLE1,
+    TABLE2,
+    TABLE2_AIRSPEED,
+)
+from .sweeps import control_effectiveness
+from .trim import TrimResult, trim
+
+# Fig. 2 residual: the sign must be right by this much rotor speed, rad/s
+FIG2_MARGIN = 0.02
+# Smallest I_xx + I_yy - I_zz of a body with height (2 sum m z^2): the rotor (about 25 kg
+# at 0.65 m above the c.g.) gives 21 kg m^2, a 280 kg fuselage with a 0.15 m radius of
+# gyration in z another 13; 30 kg m^2 is a floor, not an estimate.
+MIN_INERTIA_HEIGHT_SPREAD = 30.0
+# A hub's own polar inertia on top of the blades' (a ~10 kg hub and controls at 0.2 m)
+MIN_HUB_POLAR_INERTIA = 0.5
 
 _DEG = math.pi / 180.0
 
@@ -78,6 +111,56 @@ class Weights:
     trim_angles: float = 1.0
     trim_thrust: float = 1.0
     eigenvalues: float = 1.0
+    control: float = 1.0
+    fig2: float = 1.0
+    constraints: float = 10.0
+
+
+def principal_inertias(params: AircraftParams) -> tuple[float, float, float]:
+    """Principal moments of inertia (kg m^2): I_yy and the two of the x-z plane."""
+    m = params.mass
+    ixx, izz, ixz = m.ixx, m.izz, m.ixz
+    mean, half = 0.5 * (ixx + izz), math.hypot(0.5 * (ixx - izz), ixz)
+    return mean - half, m.iyy, mean + half
+
+
+def physical_constraints(params: AircraftParams) -> dict[str, float]:
+    """Margins of the physical constraints (>= 0 when satisfied), in their own units.
+
+    - ``inertia height spread``: I_1 + I_2 - I_3 - MIN_INERTIA_HEIGHT_SPREAD over the
+      principal moments, largest last (kg m^2); each principal moment no larger than the
+      sum of the other two, with room for the rotor's and the fuselage's height;
+    - ``J >= blades + hub``: J - N I_beta - MIN_HUB_POLAR_INERTIA (kg m^2).
+    """
+    i1, i2, i3 = sorted(principal_inertias(params))
+    blades = params.rotor.n_blades * params.rotor.blade_flap_inertia()
+    return {
+        "inertia height spread": i1 + i2 - i3 - MIN_INERTIA_HEIGHT_SPREAD,
+        "J >= blades + hub": params.rotor.polar_inertia - blades - MIN_HUB_POLAR_INERTIA,
+    }
+
+
+def fig2_response(
+    params: AircraftParams,
+    tr: TrimResult,
+    step_deg: float = FIG2_STEP_DEG,
+    duration: float = FIG2_WINDOW,
+    dt: float = 0.01,
+) -> np.ndarray:
+    """Rotor-speed change (rad/s) after a collective step from the trim ``tr``.
+
+    The nonlinear model (RK4 at ``dt``), controls held at trim plus the step; returns
+    Omega(t) - Omega_trim at t = dt, 2 dt, ..., ``duration`` (s).
+    """
+    x = tr.x.copy()
+    u = tr.u.copy()
+    u[C.THETA0] += step_deg * _DEG
+    n = round(duration / dt)
+    out = np.empty(n)
+    for k in range(n):
+        x = rk4_step(x, u, params, dt)
+        out[k] = x[S.OMEGA] - tr.x[S.OMEGA]
+    return out
 
 
 @dataclass(frozen=True)
@@ -98,6 +181,18 @@ class CalibrationResult:
         Every residual within tolerance.
     evaluations : int
     seconds : float
+    uncertainty : dict
+        Local 1-sigma of each unknown (its units): the change that, with the others
+        re-adjusted, moves the weighted residuals by one tolerance unit, from
+        (J^T J)^-1 of the residual Jacobian J at the optimum (pseudo-inverse).
+    singular_values : list of float
+        Of J with each column scaled by its unknown's bound range, largest first.
+    at_bounds : list of str
+        Unknowns within 1e-6 of their range of a bound.
+    unconstrained : list of str
+        Unknowns whose 1-sigma exceeds half their bound range: the data do not fix them.
+    constraints : dict
+        :func:`physical_constraints` margins at the optimum (>= 0: satisfied).
     """
 
     params: AircraftParams
@@ -107,6 +202,11 @@ class CalibrationResult:
     success: bool
     evaluations: int
     seconds: float
+    uncertainty: dict[str, float] = field(default_factory=dict)
+    singular_values: list[float] = field(default_factory=list)
+    at_bounds: list[str] = field(default_factory=list)
+    unconstrained: list[str] = field(default_factory=list)
+    constraints: dict[str, float] = field(default_factory=dict)
 
     def report(self) -> str:
         """A plain-text table of the fitted values and the residuals."""
@@ -117,6 +217,16 @@ class CalibrationResult:
             f"  {k:32s} {v:+.3f}{'' if abs(v) <= 1 else '   <-- outside'}"
             for k, v in self.residuals.items()
         ]
+        if self.uncertainty:
+            lines.append("1-sigma (one tolerance unit of the weighted residuals):")
+            lines += [f"  {k:32s} +- {v:.3g}" for k, v in self.uncertainty.items()]
+            lines.append(
+                "singular values (range-scaled Jacobian): "
+                + ", ".join(f"{v:.3g}" for v in self.singular_values)
+            )
+            lines.append(f"at a bound: {', '.join(self.at_bounds) or 'none'}")
+            lines.append(f"unconstrained by the data: {', '.join(self.unconstrained) or 'none'}")
+        lines += [f"constraint {k}: margin {v:+.3g}" for k, v in self.constraints.items()]
         lines.append(f"cost {self.cost:.4g}, {self.evaluations} evaluations, {self.seconds:.1f} s")
         return "\n".join(lines)
 
@@ -153,7 +263,12 @@ class _Objective:
             ]
         for m in MODE_NAMES:
             names += [f"eig.{m}.re", f"eig.{m}.im"]
-        names.append("J >= N I_beta")
+        for crow in CONTROL_TABLE:
+            v = round(crow.airspeed)
+            names += [f"ctrl{v}.dp/dA1", f"ctrl{v}.dq/dB1", f"ctrl{v}.dr/drudder"]
+        names.append("ctrl34.dq/delevator")
+        names += [f"fig2.{round(crow.airspeed)}.sign" for crow in CONTROL_TABLE]
+        names += ["constraint.inertia", "constraint.J"]
         return names
 
     def params_for(self, z: np.ndarray) -> AircraftParams:
@@ -201,10 +316,26 @@ class _Objective:
                 res += [s * (got.real - target.real), s * (got.imag - target.imag)]
         except (ValueError, KeyError, np.linalg.LinAlgError):
             res += [1e3] * (2 * len(MODE_NAMES))
-        # physical consistency: the rotor's polar inertia holds at least its blades' flap
-        # inertia about the teeter axis (J >= N I_beta); a one-sided penalty
-        blades = p.rotor.n_blades * p.rotor.blade_flap_inertia()
-        res.append(max(0.0, blades - p.rotor.polar_inertia) / (0.02 * p.rotor.polar_inertia))
+        # Tables 4-6 and the elevator, from the linearisation at each trim
+        elevator = 0.0
+        for tr, crow in zip(trims, CONTROL_TABLE, strict=True):
+            ce = control_effectiveness(linearize(tr.x, tr.u, p))
+            for key, target in (
+                ("dp/dA1", crow.dp_da1),
+                ("dq/dB1", crow.dq_db1),
+                ("dr/drudder", crow.dr_drudder),
+            ):
+                res.append(w.control * (ce[key] - target) / (0.1 * abs(target)))
+            if crow is CONTROL_TABLE[0]:
+                elevator = ce["dq/d(elevator)"]
+        res.append(w.control * (elevator - ELEVATOR_34) / (0.15 * ELEVATOR_34))
+        # Fig. 2 signs, one-sided
+        for tr, sign in zip(trims, FIG2_SIGNS, strict=True):
+            d_omega = float(fig2_response(p, tr)[-1])
+            res.append(w.fig2 * max(0.0, FIG2_MARGIN - sign * d_omega) / FIG2_MARGIN)
+        # physical constraints, one-sided (1 = 1 kg m^2 short)
+        for margin in physical_constraints(p).values():
+            res.append(w.constraints * max(0.0, -margin))
         out = np.asarray(res)
         cost = 0.5 * float(out @ out)
         if cost < self.best:
@@ -278,6 +409,12 @@ def calibrate(
     z = np.asarray(sol.x)
     res = obj.unweighted(z)
     fitted = obj.params_for(z)
+    jac = np.asarray(sol.jac)
+    span = hi - lo
+    sv = np.linalg.svd(jac * span, compute_uv=False)
+    cov = np.linalg.pinv(jac.T @ jac, rcond=1e-12)
+    sigma = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    names = [u.path for u in unknowns]
     return CalibrationResult(
         params=fitted,
         values={u.path: float(v) for u, v in zip(unknowns, z, strict=True)},
@@ -286,6 +423,17 @@ def calibrate(
         success=all(abs(v) <= 1 for v in res.values()),
         evaluations=obj.evaluations,
         seconds=time.perf_counter() - obj.t0,
+        uncertainty={n: float(v) for n, v in zip(names, sigma, strict=True)},
+        singular_values=[float(v) for v in sv],
+        at_bounds=[
+            n
+            for n, v, a, b in zip(names, z, lo, hi, strict=True)
+            if v <= a + 1e-6 * (b - a) or v >= b - 1e-6 * (b - a)
+        ],
+        unconstrained=[
+            n for n, sg, sp in zip(names, sigma, span, strict=True) if sg > 0.5 * sp
+        ],
+        constraints=physical_constraints(fitted),
     )
 
 
@@ -298,16 +446,22 @@ def print_progress(line: str) -> None:
 DEFAULT_UNKNOWNS: tuple[Unknown, ...] = (
     Unknown("rotor.lift_slope", 5.0, 6.3, "thin aerofoil 2 pi less thickness/3-D losses"),
     Unknown("mass.mass", 280.0, 330.0, "~300 kg estimate with 170 lb of fuel"),
-    Unknown("rotor.induced_power_factor", 1.0, 1.6, "non-uniform wake: 1.1-1.3 typical"),
+    Unknown(
+        "rotor.induced_power_factor",
+        1.05,
+        1.30,
+        "non-uniform wake: 1.15 typical in hover and 1.1-1.2 edgewise (Leishman)",
+    ),
     Unknown("rotor.cd0", 0.008, 0.045, "blunt elliptical section: above a NACA 0012's 0.008"),
     Unknown("rotor.cd2", 0.1, 1.5, "drag rise with blade AoA (Prouty's polar has ~0.4/rad^2)"),
     Unknown("rotor.lock_number", 1.5, 6.0, "heavy rigid blades: below a helicopter's 6-10"),
-    Unknown("rotor.polar_inertia", 10.0, 20.0, "MODEL.md s.5: poorly identified, 10-17"),
+    Unknown("rotor.polar_inertia", 10.0, 20.0, "poorly identified, 10-17; >= blades + hub"),
     Unknown("rotor.hub_x", -0.40, 0.05, "hub slightly aft of the c.g. (paper)"),
     Unknown("rotor.hub_z", -1.0, -0.4, "hub above the c.g. on a short mast"),
     Unknown("airframe.drag_area", 0.05, 0.15, "clean 300 kg UAV fuselage, hub and tail"),
-    Unknown("tail.hs_area", 0.4, 1.0, "MODEL.md s.5 0.70 +- 40 %"),
+    Unknown("tail.hs_area", 0.4, 1.0, "0.70 m^2 layout estimate +- 40 %"),
     Unknown("tail.hs_incidence", -6 * _DEG, 2 * _DEG, "small, leading edge down"),
+    Unknown("tail.elevon_effectiveness", 0.15, 0.6, "flap chord ratio 0.15-0.35 (Etkin)"),
     Unknown("tail.vs_area", 0.8, 1.8, "net of three fins, 1.25 +- 40 %"),
     Unknown("tail.vs_z", -0.5, 0.3, "inverted central fin: centre of pressure near the c.g."),
     Unknown("propulsion.thrust_z", -0.2, 0.3, "thrust line within 0.3 m of the c.g."),
@@ -315,5 +469,71 @@ DEFAULT_UNKNOWNS: tuple[Unknown, ...] = (
     Unknown("mass.iyy", 70.0, 180.0, "radii of gyration 0.5-0.75 m"),
     Unknown("mass.izz", 80.0, 200.0, "radii of gyration 0.5-0.8 m"),
     Unknown("mass.ixz", -5.0, 20.0, "small product of inertia"),
-    Unknown("options.b1s_inflow_factor", 1.0, 2.5, "inflow-gradient factor, MODEL.md s.3"),
+    Unknown(
+        "options.b1s_inflow_factor",
+        1.0,
+        1.6,
+        "longitudinal inflow gradient kappa_x at a wake skew of ~95 deg: Coleman"
+        " tan(chi/2) 1.09, Drees 1.17, White-Blake 1.41, Pitt-Peters 1.6",
+    ),
 )
+
+# Parameters the published data cannot tell apart from others (the Jacobian of the full
+# set above has singular values down to 0.2 of 1600 and marginal 1-sigma wider than the
+# bounds for 15 of 21): fixed at their physical estimates, so the fit is not free to trade
+# them. Mass with the thrust ~ weight estimate; the blade lift slope with the Lock number
+# and the collective; the stabiliser area with the elevon effectiveness and incidence;
+# I_xz with I_zz. (The fin area stays free: the rudder rows of Tables 4-6 fix it.)
+FIXED_FOR_IDENTIFIABILITY: tuple[str, ...] = (
+    "mass.mass",
+    "rotor.lift_slope",
+    "tail.hs_area",
+    "mass.ixz",
+)
+
+IDENTIFIABLE_UNKNOWNS: tuple[Unknown, ...] = tuple(
+    u for u in DEFAULT_UNKNOWNS if u.path not in FIXED_FOR_IDENTIFIABILITY
+)
+
+
+def full_physics_start(variant: str) -> AircraftParams:
+    """Start of the re-identification with every switchable physics option on.
+
+    The v0 preset of ``variant`` ("live" or "paper") with the hub-wind flapping, the tail
+    rate terms, the rotor side force and the teeter stop switched on (ground effect stays
+    off: the paper's trims are out of it), and the parameters the v0 fit parked at limits
+    moved to physical values: a rigid-body inertia set with height, J above the blades'
+    and a hub's, the fixed identifiability set at its estimates, kappa_i and the inflow
+    gradient inside their literature ranges.
+    """
+    from ..params import alsr_av, alsr_av_paper
+
+    if variant not in ("live", "paper"):
+        raise ValueError(f"variant must be 'live' or 'paper', got {variant!r}")
+    p = alsr_av() if variant == "live" else alsr_av_paper()
+    p = replace(
+        p,
+        options=replace(
+            p.options,
+            flapping_axes="hub_wind",
+            tail_rate_velocity=True,
+            rotor_side_force=True,
+            flap_stop=True,
+        ),
+    )
+    return with_values(
+        p,
+        {
+            "mass.izz": 100.0,
+            "mass.iyy": 105.0,
+            "mass.ixx": 28.0,
+            "mass.ixz": 0.0,
+            "mass.mass": 300.0,
+            "rotor.lift_slope": 5.73,
+            "tail.hs_area": 0.70,
+            "rotor.polar_inertia": 14.0,
+            "rotor.lock_number": 3.0,
+            "rotor.induced_power_factor": 1.2,
+            "options.b1s_inflow_factor": 1.4,
+        },
+    )

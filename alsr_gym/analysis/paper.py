@@ -67,3 +67,33 @@ TABLE3 = MappingProxyType(
 )
 
 TABLE2_AIRSPEED = TABLE1[1].airspeed
+
+
+class ControlRow(NamedTuple):
+    """Tables 4-6, autogyro rows: angular acceleration per degree (rad/s^2/deg)."""
+
+    airspeed: float  # m/s, as the paper quotes it
+    dp_da1: float
+    dq_db1: float
+    dr_drudder: float
+
+
+CONTROL_TABLE: tuple[ControlRow, ...] = (
+    ControlRow(34.0, 1.4155, -0.3511, 0.0334),
+    ControlRow(53.0, 1.4373, -0.3233, 0.0807),
+    ControlRow(75.0, 1.4556, -0.2838, 0.1616),
+)
+"""Tables 4-6 at the Table 1 trims (34, 53, 75 m/s), the autogyro configuration."""
+
+ELEVATOR_34 = 0.0914
+"""dq/dt per degree of both elevons together at 34 m/s, rad/s^2/deg."""
+
+FIG2_STEP_DEG = 0.25
+"""Fig. 2: the collective step from trim, deg."""
+
+FIG2_SIGNS = (-1.0, 1.0, 1.0)
+"""Fig. 2: the rotor slows at mu = 0.22 (34 m/s) and speeds up at 0.34 and 0.48."""
+
+FIG2_WINDOW = 1.0
+"""s after the step at which the sign of the rotor-speed change is read: the paper's
+Eq. (6) explains the first response (the induced-inflow term), before the phugoid."""

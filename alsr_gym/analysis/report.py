@@ -16,6 +16,7 @@ import numpy as np
 
 from ..dynamics import ControlIdx as C
 from ..dynamics import StateIdx as S
+from ..dynamics import diagnostics
 from ..params import AircraftParams, preset
 from ..params.presets import (
     LIVE_FIT,
@@ -23,9 +24,20 @@ from ..params.presets import (
     PAPER_FIT,
     PAPER_FIT_RESIDUALS,
 )
+from .calibrate import fig2_response
 from .linearize import linearize
 from .modes import MODE_NAMES, MODE_TITLES, ModalAnalysis, modes
-from .paper import TABLE1, TABLE2, TABLE2_AIRSPEED, TABLE3
+from .paper import (
+    CONTROL_TABLE,
+    ELEVATOR_34,
+    FIG2_SIGNS,
+    FIG2_STEP_DEG,
+    FIG2_WINDOW,
+    TABLE1,
+    TABLE2,
+    TABLE2_AIRSPEED,
+    TABLE3,
+)
 from .sweeps import (
     collective_response,
     control_effectiveness,
@@ -35,7 +47,7 @@ from .sweeps import (
     simulate,
     step_input,
 )
-from .trim import trim
+from .trim import slow_envelope_edge, trim
 
 _DEG = math.pi / 180.0
 VARIANTS = {"paper": "alsr_av_paper", "live": "alsr_av"}
@@ -115,17 +127,83 @@ def compute(params: AircraftParams) -> dict[str, Any]:
     sw: dict[str, Any] = {"airspeed": [p.airspeed for p in sweep]}
     for name in MODE_NAMES:
         sw[name] = [[p.modes[name].eigenvalue.real, p.modes[name].eigenvalue.imag] for p in sweep]
+    trims = [trim(params, row.airspeed).raise_if_failed() for row in TABLE1]
     ce = {
-        f"{row.airspeed:.2f}": control_effectiveness(
-            linearize(*(lambda t: (t.x, t.u))(trim(params, row.airspeed)), params)
-        )
-        for row in TABLE1
+        f"{row.airspeed:.2f}": control_effectiveness(linearize(t.x, t.u, params))
+        for row, t in zip(TABLE1, trims, strict=True)
     }
+    # Tables 4-6 (autogyro rows) and the 34 m/s elevator
+    t456 = []
+    for crow, c in zip(CONTROL_TABLE, ce.values(), strict=True):
+        t456.append(
+            {
+                "airspeed": crow.airspeed,
+                "model": {k: c[k] for k in ("dp/dA1", "dq/dB1", "dr/drudder")},
+                "paper": {
+                    "dp/dA1": crow.dp_da1,
+                    "dq/dB1": crow.dq_db1,
+                    "dr/drudder": crow.dr_drudder,
+                },
+            }
+        )
+    elevator = {"model": next(iter(ce.values()))["dq/d(elevator)"], "paper": ELEVATOR_34}
+    # Fig. 2: rotor-speed change after the +0.25 deg collective step (nonlinear model)
+    fig2 = []
+    for row, t, sign in zip(TABLE1, trims, FIG2_SIGNS, strict=True):
+        d_omega = float(fig2_response(params, t)[-1])
+        fig2.append(
+            {
+                "airspeed": row.airspeed,
+                "mu": float(diagnostics(t.x, t.u, params)["mu"]),
+                "d_omega": d_omega,
+                "paper_sign": sign,
+                "sign_ok": bool(np.sign(d_omega) == sign),
+            }
+        )
+    # validity of the attached-flow rotor at each trim
+    validity = []
+    for row, t in zip(TABLE1, trims, strict=True):
+        d = diagnostics(t.x, t.u, params)
+        validity.append(
+            {
+                "airspeed": row.airspeed,
+                **{
+                    k: float(d[k])
+                    for k in ("mu", "ct_sigma", "stalled_fraction", "reverse_fraction")
+                },
+                "alpha_max_deg": float(d["alpha_max"]) / _DEG,
+            }
+        )
+    # power-off glide over the speed range, and the slow ends of the envelopes
+    glide = []
+    for v in (30.0, 34.0, 40.0, 45.0, 53.0, 60.0, 67.0, 75.0):
+        g = trim(params, v, power_off=True)
+        if g.success:
+            glide.append(
+                {
+                    "airspeed": v,
+                    "gamma_deg": g.flight_path_angle / _DEG,
+                    "glide_ratio": 1.0 / abs(math.tan(g.flight_path_angle)),
+                    "sink_rate": -v * math.sin(g.flight_path_angle),
+                    "theta0_deg": g.u[C.THETA0] / _DEG,
+                    "mu": float(diagnostics(g.x, g.u, params)["mu"]),
+                }
+            )
+    edges = {}
+    for name, off in (("level", False), ("power_off_glide", True)):
+        e = slow_envelope_edge(params, power_off=off)
+        edges[name] = {"airspeed": e.airspeed, "failed_at": e.failed_at, "limit": e.limit}
     return {
         "table1": t1,
         "table2": t2,
         "sweep": sw,
         "control_effectiveness": ce,
+        "tables456": t456,
+        "elevator34": elevator,
+        "fig2": fig2,
+        "validity": validity,
+        "power_off_glide": glide,
+        "envelope_edges": edges,
         "options": {
             k: getattr(params.options, k)
             for k in (
@@ -135,6 +213,11 @@ def compute(params: AircraftParams) -> dict[str, Any]:
                 "gyroscopic",
                 "atmosphere",
                 "profile_drag",
+                "flapping_axes",
+                "tail_rate_velocity",
+                "rotor_side_force",
+                "ground_effect",
+                "flap_stop",
             )
         },
     }
@@ -206,6 +289,79 @@ def _markdown(variant: str, data: dict[str, Any], fit: Any, residuals: Any, seco
         lines.append(f"| {v} | " + " | ".join(f"{x:+.4f}" for x in ce.values()) + " |")
     lines += [
         "",
+        "## Tables 4-6: control effectiveness, autogyro rows (rad/s^2 per deg)",
+        "",
+        "Tolerance 10 %; the 34 m/s elevator (both elevons) 15 %.",
+        "",
+        "| V (m/s) | quantity | model | paper | error |",
+        "|---|---|---|---|---|",
+    ]
+    for row in data["tables456"]:
+        for key in ("dp/dA1", "dq/dB1", "dr/drudder"):
+            mv, pv = row["model"][key], row["paper"][key]
+            lines.append(
+                f"| {row['airspeed']:.0f} | {key} | {mv:+.4f} | {pv:+.4f} | "
+                f"{100 * (mv - pv) / abs(pv):+.1f} % |"
+            )
+    el = data["elevator34"]
+    lines.append(
+        f"| 34 | dq/d(elevator) | {el['model']:+.4f} | {el['paper']:+.4f} | "
+        f"{100 * (el['model'] - el['paper']) / el['paper']:+.1f} % |"
+    )
+    lines += [
+        "",
+        f"## Fig. 2: rotor speed after a +{FIG2_STEP_DEG} deg collective step",
+        "",
+        f"Change of Omega {FIG2_WINDOW:g} s after the step, nonlinear model from each trim "
+        "(the paper's Eq. (6) explains this first response; later the phugoid takes over). "
+        "See `fig2_rotor_speed.png`.",
+        "",
+        "| V (m/s) | mu | model dOmega (rad/s) | paper | sign |",
+        "|---|---|---|---|---|",
+    ]
+    for f in data["fig2"]:
+        lines.append(
+            f"| {f['airspeed']:.0f} | {f['mu']:.3f} | {f['d_omega']:+.4f} | "
+            f"{'falls' if f['paper_sign'] < 0 else 'rises'} | "
+            f"{'right' if f['sign_ok'] else 'WRONG'} |"
+        )
+    lines += [
+        "",
+        "## Validity of the attached-flow rotor at the trims",
+        "",
+        "Stalled share: of the disc's dynamic-pressure-weighted area with |alpha| above "
+        "c_l,max / a; reverse-flow share of the disc area (mu^2 / 4); largest blade angle "
+        "of attack on the outer half span.",
+        "",
+        "| V (m/s) | mu | C_T/sigma | stalled share | reverse-flow share | max alpha (deg) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for v in data["validity"]:
+        lines.append(
+            f"| {v['airspeed']:.0f} | {v['mu']:.3f} | {v['ct_sigma']:.4f} | "
+            f"{v['stalled_fraction']:.3f} | {v['reverse_fraction']:.3f} | "
+            f"{v['alpha_max_deg']:.1f} |"
+        )
+    lines += [
+        "",
+        "## Power-off glide (T_prop = 0, flight-path angle solved)",
+        "",
+        "| V (m/s) | gamma (deg) | glide ratio | sink rate (m/s) | theta_0 (deg) | mu |",
+        "|---|---|---|---|---|---|",
+    ]
+    for g in data["power_off_glide"]:
+        lines.append(
+            f"| {g['airspeed']:.0f} | {g['gamma_deg']:+.2f} | {g['glide_ratio']:.2f} | "
+            f"{g['sink_rate']:.2f} | {g['theta0_deg']:.2f} | {g['mu']:.3f} |"
+        )
+    lines += ["", "Slow end of the trim envelope (bisection to 0.25 m/s):", ""]
+    for name, e in data["envelope_edges"].items():
+        lines.append(
+            f"- {name.replace('_', ' ')}: trims down to {e['airspeed']:.2f} m/s; at "
+            f"{e['failed_at']:.2f} m/s {e['limit']}"
+        )
+    lines += [
+        "",
         "## Calibrated parameters",
         "",
         "Fitted by `alsr-gym calibrate` within the bounds of "
@@ -230,6 +386,8 @@ def _markdown(variant: str, data: dict[str, Any], fit: Any, residuals: Any, seco
         "![steps](step_responses.png)",
         "",
         "![rotor](rotor_speed_collective.png)",
+        "",
+        "![fig2](fig2_rotor_speed.png)",
         "",
         "![free](mode_free_responses.png)",
         "",
@@ -343,6 +501,25 @@ def _figures(params: AircraftParams, data: dict[str, Any], out: Path) -> None:
     ax.legend(fontsize=7, ncol=3)
     fig.tight_layout()
     fig.savefig(out / "rotor_speed_collective.png", dpi=110)
+    plt.close(fig)
+
+    # Fig. 2 reproduction: +0.25 deg collective, the three trims, nonlinear model
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for row in TABLE1:
+        tr_v = trim(params, row.airspeed).raise_if_failed()
+        d_om = fig2_response(params, tr_v, duration=6.0)
+        t = 0.01 * np.arange(1, d_om.size + 1)
+        mu = float(diagnostics(tr_v.x, tr_v.u, params)["mu"])
+        ax.plot(t, d_om, label=f"{row.airspeed:.0f} m/s (mu = {mu:.2f})")
+    ax.axvline(FIG2_WINDOW, color="k", lw=0.6, ls=":")
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xlabel("t after the step (s)")
+    ax.set_ylabel("Omega - Omega_trim (rad/s)")
+    ax.set_title(f"Fig. 2: rotor speed after a +{FIG2_STEP_DEG} deg collective step")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "fig2_rotor_speed.png", dpi=110)
     plt.close(fig)
 
     # each mode's free response from its eigenvector

@@ -103,6 +103,7 @@ class _Problem:
         collective: float | None,
         omega: float | None,
         altitude: float,
+        power_off: bool = False,
     ) -> None:
         self.params = params
         self.v = airspeed
@@ -112,7 +113,8 @@ class _Problem:
         self.collective = collective
         self.omega = params.rotor.nominal_speed if omega is None else omega
         self.altitude = altitude
-        names = ["alpha", "T_prop", "omega_or_theta0", "A1", "B1"]
+        self.power_off = power_off
+        names = ["alpha", "gamma" if power_off else "T_prop", "omega_or_theta0", "A1", "B1"]
         names[2] = "Omega" if formulation == "autorotation" else "theta_0"
         if turn_rate != 0.0:
             names += ["phi", "delta_r"]
@@ -120,6 +122,9 @@ class _Problem:
         t_max = params.propulsion.max_thrust
         lo = [-15 * _DEG, 0.0, -2 * _DEG, -10 * _DEG, -10 * _DEG]
         hi = [30 * _DEG, t_max, 16 * _DEG, 10 * _DEG, 10 * _DEG]
+        if power_off:
+            # the second unknown is the flight-path angle of the glide
+            lo[1], hi[1] = -60 * _DEG, 5 * _DEG
         if formulation == "autorotation":
             lo[2], hi[2] = 0.3 * params.rotor.nominal_speed, 1.6 * params.rotor.nominal_speed
         if turn_rate != 0.0:
@@ -143,19 +148,25 @@ class _Problem:
         ]
         if self.form == "autorotation":
             guess[2] = p.rotor.nominal_speed
+        if self.power_off:
+            guess[1] = -10 * _DEG
         if self.turn != 0.0:
             guess += [math.atan(self.v * self.turn / p.gravity), 0.0]
         return np.clip(np.array(guess), self.lower, self.upper)
 
     def point(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        alpha, t_prop, third, a1, b1 = z[:5]
+        alpha, second, third, a1, b1 = z[:5]
+        if self.power_off:
+            t_prop, gamma = 0.0, second
+        else:
+            t_prop, gamma = second, self.gamma
         phi, rud = (z[5], z[6]) if self.turn != 0.0 else (0.0, 0.0)
         ca, sa = math.cos(alpha), math.sin(alpha)
         # theta from the flight-path angle with beta = 0:
         # sin(gamma) = cos(alpha) sin(theta) - sin(alpha) cos(phi) cos(theta)
         a_, b_ = ca, sa * math.cos(phi)
         rr = math.hypot(a_, b_)
-        theta = math.asin(max(-1.0, min(1.0, math.sin(self.gamma) / rr))) + math.atan2(b_, a_)
+        theta = math.asin(max(-1.0, min(1.0, math.sin(gamma) / rr))) + math.atan2(b_, a_)
         x = np.zeros(13)
         x[S.U], x[S.W] = self.v * ca, self.v * sa
         x[S.PHI], x[S.THETA] = phi, theta
@@ -194,6 +205,7 @@ def trim(
     method: Method = "least_squares",
     initial: np.ndarray | None = None,
     tol: float = 1e-8,
+    power_off: bool = False,
 ) -> TrimResult:
     """Trim the aircraft in steady flight.
 
@@ -220,11 +232,19 @@ def trim(
         Warm start for the unknowns, in the order of ``TrimResult.unknowns``.
     tol : float
         Largest scaled residual accepted (m/s^2; rad/s^2 over 0.1 for rates).
+    power_off : bool
+        A power-off glide: T_prop = 0 and the flight-path angle is found instead
+        (``flight_path_angle`` is then ignored; the result's ``flight_path_angle`` and
+        ``unknowns["gamma"]`` hold it).
 
     Returns
     -------
     TrimResult
     """
+    if not isinstance(params, AircraftParams):
+        raise ValueError(f"trim: params must be an AircraftParams, got {type(params).__name__}")
+    if not isinstance(power_off, bool):
+        raise ValueError(f"trim: power_off must be True or False, got {power_off!r}")
     for name, value in (
         ("airspeed", airspeed),
         ("flight_path_angle", flight_path_angle),
@@ -253,6 +273,7 @@ def trim(
         collective,
         rotor_speed,
         altitude,
+        power_off,
     )
     starts = [prob.initial_guess() if initial is None else np.clip(initial, prob.lower, prob.upper)]
     if initial is None:
@@ -325,16 +346,16 @@ def _result(prob: _Problem, z: np.ndarray, tol: float) -> TrimResult:
         message = (
             f"trimmed at V = {prob.v:g} m/s (max scaled residual {np.max(np.abs(scaled)):.1e})"
         )
+        if prob.power_off:
+            message += f", power-off glide at gamma = {math.degrees(z[1]):.2f} deg"
     else:
         bad = [
             f"{n} = {xd[i]:+.3e} {unit}"
             for n, i, unit, s in zip(_EQ_NAMES, _EQS, _EQ_UNITS, scaled, strict=True)
             if abs(s) >= tol
         ]
-        message = (
-            f"trim failed at V = {prob.v:g} m/s, gamma = {math.degrees(prob.gamma):g} deg: "
-            f"unbalanced {', '.join(bad)}"
-        )
+        what = "power-off glide" if prob.power_off else f"gamma = {math.degrees(prob.gamma):g} deg"
+        message = f"trim failed at V = {prob.v:g} m/s, {what}: unbalanced {', '.join(bad)}"
         if at_bound:
             message += f"; unknowns at their bounds: {', '.join(at_bound)}"
     if success and mu > mu_valid:
@@ -351,9 +372,66 @@ def _result(prob: _Problem, z: np.ndarray, tol: float) -> TrimResult:
         success=success,
         message=message,
         airspeed=prob.v,
-        flight_path_angle=prob.gamma,
+        flight_path_angle=float(z[1]) if prob.power_off else prob.gamma,
         turn_rate=prob.turn,
         formulation=prob.form,
         iterations=prob.evaluations,
         unknowns=dict(zip(prob.names, (float(v) for v in z), strict=True)),
     )
+
+
+@dataclass(frozen=True)
+class EnvelopeEdge:
+    """The slowest trimmable speed of a flight condition and what limits it.
+
+    Attributes
+    ----------
+    airspeed : float
+        Slowest airspeed that trims (m/s), to ``resolution``.
+    failed_at : float
+        The next slower speed tried, which does not trim (m/s).
+    limit : str
+        What binds there: the failed trim's message (the unbalanced equations and the
+        unknowns at their bounds).
+    trim : TrimResult
+        The trim at ``airspeed``.
+    """
+
+    airspeed: float
+    failed_at: float
+    limit: str
+    trim: TrimResult
+
+
+def slow_envelope_edge(
+    params: AircraftParams,
+    *,
+    power_off: bool = False,
+    start: float = 40.0,
+    lowest: float = 5.0,
+    resolution: float = 0.25,
+) -> EnvelopeEdge:
+    """Find the slow end of the level (or power-off glide) trim envelope by bisection.
+
+    Starting from ``start`` (m/s, which must trim), bisects down to ``lowest`` on trim
+    success; warm starts from the last successful trim. Raises ValueError if ``start``
+    does not trim.
+    """
+    good = trim(params, start, power_off=power_off)
+    if not good.success:
+        raise ValueError(f"slow_envelope_edge: no trim at the start speed: {good.message}")
+    lo, hi = lowest, start
+    bad = trim(params, lo, power_off=power_off)
+    if bad.success:
+        return EnvelopeEdge(lo, math.nan, "trims down to the lowest speed tried", bad)
+    while hi - lo > resolution:
+        mid = 0.5 * (lo + hi)
+        warm = np.array(list(good.unknowns.values()))
+        tr = trim(params, mid, power_off=power_off, initial=warm)
+        if not tr.success:
+            tr = trim(params, mid, power_off=power_off)
+        if tr.success:
+            hi, good = mid, tr
+        else:
+            lo, bad = mid, tr
+    return EnvelopeEdge(hi, lo, bad.message, good)

@@ -152,7 +152,7 @@ def pack(params: AircraftParams) -> np.ndarray:
     # (N/2) I_beta gamma/8 = (N/2) a c R^4 / 8
     v[P.FLAP_STOP_GAIN] = 0.5 * r.n_blades * r.lift_slope * r.chord * r.radius**4 / 8.0
     v[P.ALPHA_STALL] = r.cl_max / r.lift_slope
-    missing = [P(i).name for i in np.flatnonzero(~np.isfinite(v))]
+    missing = [P(int(i)).name for i in np.flatnonzero(~np.isfinite(v))]
     if missing:
         raise ValueError(f"pack: parameter entries left unset or not finite: {missing}")
     v.setflags(write=False)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from alsr_gym.analysis.calibrate import Unknown, calibrate, get_param, set_param
+from alsr_gym.analysis.calibrate import Unknown, Weights, calibrate, get_param, set_param
 from alsr_gym.analysis.paper import TABLE2
 from alsr_gym.analysis.report import write_report
 from alsr_gym.cli import main
@@ -41,11 +41,17 @@ def test_cli_report_and_trim(tmp_path: Path, capsys: pytest.CaptureFixture[str])
 
 
 def test_calibrate_recovers_a_perturbed_parameter(paper_params: AircraftParams) -> None:
-    """Starting from I_yy 30 % off, fitting I_yy and J brings Table 2 back within tolerance."""
+    """Starting from I_yy 30 % off, fitting I_yy and J brings Table 2 back within tolerance.
+
+    The preset was fitted to Tables 1-2 only, so only those groups are weighted here (with
+    Tables 4-6 in the objective its I_yy is not the optimum: that is the point of them).
+    """
     start = set_param(paper_params, "mass.iyy", 1.3 * paper_params.mass.iyy)
     start = set_param(start, "rotor.polar_inertia", 0.8 * paper_params.rotor.polar_inertia)
     res = calibrate(
-        start, [Unknown("mass.iyy", 60.0, 200.0), Unknown("rotor.polar_inertia", 8.0, 20.0)]
+        start,
+        [Unknown("mass.iyy", 60.0, 200.0), Unknown("rotor.polar_inertia", 8.0, 20.0)],
+        weights=Weights(control=0.0, fig2=0.0, constraints=0.0),
     )
     assert get_param(res.params, "mass.iyy") == pytest.approx(paper_params.mass.iyy, rel=0.03)
     assert max(abs(v) for k, v in res.residuals.items() if k.startswith("eig")) <= 1.0

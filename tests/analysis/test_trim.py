@@ -90,3 +90,39 @@ def test_trim_rejects_bad_requests(params: AircraftParams) -> None:
         trim(params, 53.0, formulation="autorotation")
     with pytest.raises(ValueError, match="formulation"):
         trim(params, 53.0, formulation="hover")  # type: ignore[arg-type]
+
+
+def test_power_off_glide_matches_the_level_thrust_it_replaces() -> None:
+    """A glide replaces the level-flight thrust by the weight's component along the path.
+
+    Energy: in level flight T_prop V balances the drag power; in a power-off glide W V
+    sin(-gamma) does. The aerodynamic state differs a little (more upflow in the
+    descent), so gamma is close to -asin(T_level / W): measured within 0.6 deg at
+    34-75 m/s; asserted 1.5 deg.
+    """
+    from alsr_gym.params import alsr_av
+
+    p = alsr_av()
+    for v in (34.12, 53.02, 75.02):
+        level = trim(p, v).raise_if_failed()
+        glide = trim(p, v, power_off=True).raise_if_failed()
+        assert glide.u[3] == 0.0
+        assert "gamma" in glide.unknowns and "T_prop" not in glide.unknowns
+        expect = -math.asin(level.u[3] / p.weight)
+        assert abs(glide.flight_path_angle - expect) < math.radians(1.5)
+        assert glide.flight_path_angle < 0
+
+
+def test_slow_envelope_edge_names_the_binding_limit() -> None:
+    from alsr_gym.analysis.trim import slow_envelope_edge
+    from alsr_gym.params import alsr_av
+
+    edge = slow_envelope_edge(alsr_av())
+    assert 20.0 < edge.airspeed < 34.0
+    assert edge.trim.success and edge.failed_at < edge.airspeed
+    assert "unknowns at their bounds" in edge.limit
+
+
+def test_trim_rejects_a_non_params_argument() -> None:
+    with pytest.raises(ValueError, match="AircraftParams"):
+        trim(None, 53.0)  # type: ignore[arg-type]
