@@ -25,6 +25,7 @@ from ..params.presets import (
     PAPER_FIT_RESIDUALS,
 )
 from .calibrate import fig2_response
+from .derivatives import component_derivatives, markdown_tables
 from .linearize import linearize
 from .modes import MODE_NAMES, MODE_TITLES, ModalAnalysis, modes
 from .paper import (
@@ -204,6 +205,9 @@ def compute(params: AircraftParams) -> dict[str, Any]:
         "validity": validity,
         "power_off_glide": glide,
         "envelope_edges": edges,
+        "component_derivatives_md": markdown_tables(
+            [component_derivatives(params, t) for t in trims]
+        ),
         "options": {
             k: getattr(params.options, k)
             for k in (
@@ -361,6 +365,10 @@ def _markdown(variant: str, data: dict[str, Any], fit: Any, residuals: Any, seco
             f"{e['failed_at']:.2f} m/s {e['limit']}"
         )
     lines += [
+        "",
+        "## Stability derivatives by component",
+        "",
+        data["component_derivatives_md"],
         "",
         "## Calibrated parameters",
         "",
