@@ -1,4 +1,4 @@
-"""The paper's published results (MODEL.md section 4), for comparisons and calibration.
+"""The paper's published results (docs/model.md), for comparisons and calibration.
 
 Table 1: level-flight trims (body u and w in m/s, angles in degrees, T_prop in N).
 Table 2: eigenvalues at 53 m/s. Table 3: period, time to half (or double), cycles.

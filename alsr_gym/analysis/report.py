@@ -56,7 +56,7 @@ _DESCRIPTION = {
     "paper": (
         "`paper` variant (preset `alsr_av_paper`): Glauert inflow driven by the fixed "
         "hover value v_h^2 = W / (2 rho A) from the weight, most likely what the paper's "
-        "code did (MODEL.md section 6). It reproduces the unstable phugoid."
+        "code did (docs/model.md). It reproduces the unstable phugoid."
     ),
     "live": (
         "`live` variant (preset `alsr_av`): the physical Glauert inflow from the live "

@@ -1,6 +1,6 @@
 """Steady-flight trim: straight (level, climbing, descending) or turning flight.
 
-Two formulations (MODEL.md section 4):
+Two formulations (docs/model.md):
 
 - ``"paper"``: rotor speed held at its nominal value (100 rad/s), rudder and elevons
   zero; unknowns angle of attack alpha (so w and theta), T_prop, theta_0, A1, B1.

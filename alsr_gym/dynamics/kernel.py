@@ -13,7 +13,7 @@ about body axes. Each component's force acts at its own point r (body axes, m) a
 moment is r x F. Wind is a NED vector (m/s, the velocity of the air); every
 aerodynamic surface sees the air-relative velocity (u, v, w) - C_bn w_ned + omega x r.
 
-Components (MODEL.md section 3)
+Components (docs/model.md)
 -------------------------------
 - rotor: Prouty closed form with Glauert inflow (:mod:`.rotor`), forces by Eq. (1) with
   H's z part and the cos b1s factors kept, moment r_hub x F, dOmega/dt = -Q_M / J;

@@ -1,4 +1,4 @@
-"""The autorotating rotor: Prouty's closed form with a Glauert inflow (MODEL.md section 3).
+"""The autorotating rotor: Prouty's closed form with a Glauert inflow (docs/model.md).
 
 Symbols (all non-dimensional unless a unit is given)
 

@@ -308,14 +308,14 @@ class MassParams:
 
 @dataclass(frozen=True)
 class ModelOptions:
-    """Switches between the paper's equations and their corrections (MODEL.md section 3).
+    """Switches between the paper's equations and their corrections (docs/model.md).
 
     Attributes
     ----------
     inflow : {"live", "paper"}
         ``"live"``: Glauert momentum inflow from the live thrust (physical).
         ``"paper"``: the same Glauert form driven by a fixed hover value
-        v_h^2 = W / (2 rho A_disk) from the weight (MODEL.md section 6: how the paper's
+        v_h^2 = W / (2 rho A_disk) from the weight (docs/model.md: how the paper's
         code most likely did it; it reproduces the unstable phugoid).
     a1s_denominator : {"printed", "derived"}
         First-term denominator of a1s: the paper's printed (1 + mu^2/2), or the

@@ -1,14 +1,14 @@
 """Named, cited parameter presets of the ALSR AV.
 
-The paper (JGCD 2004) gives the vehicle's layout but almost none of its numbers; MODEL.md
-section 5 gives a back-fitted estimate. Every number below says where it came from:
+The paper (JGCD 2004) gives the vehicle's layout but almost none of its numbers; docs/model.md
+describes the back-fitted starting estimate. Every number below says where it came from:
 
 - ``paper``: stated in the paper;
 - ``derived``: computed from the paper's figures (e.g. R from mu = 0.22 at 34 m/s);
 - ``estimate``: a back-fit or engineering estimate, with the reason;
 - ``calibrated``: fitted by :func:`alsr_gym.analysis.calibrate` to the paper's tables.
 
-Two presets, one per inflow model (MODEL.md section 6):
+Two presets, one per inflow model (docs/model.md):
 
 - :func:`alsr_av` with the physical live Glauert inflow;
 - :func:`alsr_av_paper` with the fixed hover-value inflow that reproduces the paper's
@@ -57,26 +57,26 @@ SOURCES = MappingProxyType(
         ),
         "rotor.radius": Source("derived", "mu = 0.22 at 34 m/s and 0.34 at 53 m/s, Omega = 100"),
         "rotor.n_blades": Source("paper", "two-bladed rotor/wing"),
-        "rotor.chord": Source("estimate", "MODEL.md s.5 back-fit, sigma = 0.108"),
+        "rotor.chord": Source("estimate", "docs/model.md back-fit, sigma = 0.108"),
         "rotor.lift_slope": Source("estimate", "thin-aerofoil 2 pi less thickness losses"),
-        "rotor.cd0": Source("estimate", "thick elliptical blunt section; MODEL.md s.5"),
+        "rotor.cd0": Source("estimate", "thick elliptical blunt section; docs/model.md"),
         "rotor.cd2": Source(
             "estimate", "drag rise with blade loading (paper: c_d rises with collective)"
         ),
-        "rotor.lock_number": Source("estimate", "heavy rigid blades; MODEL.md s.5 back-fit"),
-        "rotor.polar_inertia": Source("estimate", "from the rotor-speed root; MODEL.md s.5"),
+        "rotor.lock_number": Source("estimate", "heavy rigid blades; docs/model.md back-fit"),
+        "rotor.polar_inertia": Source("estimate", "from the rotor-speed root; docs/model.md"),
         "rotor.shaft_tilt": Source("paper", "shaft tilted 5 deg aft"),
-        "rotor.hub_x": Source("estimate", "hub slightly aft of the c.g. (paper); MODEL.md s.5"),
-        "rotor.hub_z": Source("estimate", "MODEL.md s.5 back-fit"),
+        "rotor.hub_x": Source("estimate", "hub slightly aft of the c.g. (paper); docs/model.md"),
+        "rotor.hub_z": Source("estimate", "docs/model.md back-fit"),
         "rotor.nominal_speed": Source("paper", "Omega = 100 rad/s at every trim"),
         "rotor.direction": Source("paper", "counter-clockwise seen from above"),
         "airframe.drag_area": Source("estimate", "fuselage + hub + tail, from Table 1's T_prop"),
-        "tail.*": Source("estimate", "MODEL.md s.5 back-fit (layout from the paper)"),
+        "tail.*": Source("estimate", "docs/model.md back-fit (layout from the paper)"),
         "propulsion.thrust_z": Source("estimate", "thrust line 0.05 m below the c.g."),
         "propulsion.max_thrust": Source("estimate", "Table 1's largest T_prop, 998 N, with margin"),
-        "mass.mass": Source("estimate", "thrust ~ weight, 170 lb of fuel; MODEL.md s.5"),
-        "mass.i*": Source("estimate", "MODEL.md s.5 back-fit with the hub height"),
-        "options.b1s_inflow_factor": Source("estimate", "reproduces Table 1's A1; MODEL.md s.3"),
+        "mass.mass": Source("estimate", "thrust ~ weight, 170 lb of fuel; docs/model.md"),
+        "mass.i*": Source("estimate", "docs/model.md back-fit with the hub height"),
+        "options.b1s_inflow_factor": Source("estimate", "reproduces Table 1's A1; docs/model.md"),
     }
 )
 
@@ -250,7 +250,7 @@ def _base() -> AircraftParams:
 
 
 def alsr_av_section5() -> AircraftParams:
-    """MODEL.md section 5's back-fit, unchanged (constant c_d, live inflow)."""
+    """The section-5 back-fit estimate of docs/model.md, unchanged (constant c_d, live inflow)."""
     return _base()
 
 

@@ -78,7 +78,7 @@ def test_table3_follows_from_table2(name: str) -> None:
 
 
 def test_live_inflow_preset_trims_like_the_paper(params: AircraftParams) -> None:
-    """The physical variant meets Table 1 too; its phugoid is stable (MODEL.md s.6)."""
+    """The physical variant meets Table 1 too; its phugoid is stable (docs/model.md)."""
     for row in TABLE1:
         tr = trim(params, row.airspeed)
         assert tr.success
