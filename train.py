@@ -64,7 +64,7 @@ def _seed(text: str) -> int:
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="train.py", description=__doc__.splitlines()[0])
     p.add_argument("--task", required=True, choices=sorted(CONFIGS))
     p.add_argument("--timesteps", type=_positive_int, default=None,
                    help="steps to train (added to a resumed count); default: the config's")

@@ -78,29 +78,86 @@ class _Deferred:
         self.hits = 0
 
 
+class InterruptGuard:
+    """SIGINT policy of a training run (see :func:`interrupt_guard`)."""
+
+    def __init__(self) -> None:
+        self.hits = 0
+        self.stopping = False  # once set, interrupts are only counted
+        self.pending = False  # the first interrupt came during a save
+
+
+_guard: InterruptGuard | None = None
+_saving = 0
+
+
+def _in_main_thread() -> bool:
+    return threading.current_thread() is threading.main_thread()
+
+
+@contextlib.contextmanager
+def interrupt_guard() -> Iterator[InterruptGuard]:
+    """The first Ctrl-C raises KeyboardInterrupt (held until a checkpoint being written is
+    complete); later ones, and any once ``guard.stopping`` is set, are only counted, so
+    the final save always finishes."""
+    global _guard
+    g = InterruptGuard()
+    if not _in_main_thread() or _guard is not None:
+        yield g
+        return
+
+    def handler(signum: int, frame: Any) -> None:
+        g.hits += 1
+        if g.hits == 1 and not g.stopping:
+            if _saving:
+                g.pending = True
+                return
+            raise KeyboardInterrupt
+        print("\ninterrupt received: finishing the checkpoint first (kill -9 is safe too: "
+              "the previous checkpoint is kept)", flush=True)
+
+    old = signal.signal(signal.SIGINT, handler)
+    _guard = g
+    try:
+        yield g
+    finally:
+        _guard = None
+        signal.signal(signal.SIGINT, old)
+
+
 @contextlib.contextmanager
 def sigint_deferred(reraise: bool = True, what: str = "a checkpoint") -> Iterator[_Deferred]:
     """Hold SIGINT while the block runs; re-raise it afterwards if ``reraise``.
 
-    Outside the main thread (where Python cannot set handlers) this does nothing.
+    Inside :func:`interrupt_guard` the guard decides; outside the main thread (where
+    Python cannot set handlers) this does nothing.
     """
+    global _saving
     d = _Deferred()
-    if threading.current_thread() is not threading.main_thread():
-        yield d
+    if _guard is not None or _saving or not _in_main_thread():
+        g = _guard
+        _saving += 1
+        try:
+            yield d
+        finally:
+            _saving -= 1
+        if g is not None and g.pending and not _saving:
+            g.pending = False
+            if not g.stopping:
+                raise KeyboardInterrupt
         return
 
     def handler(signum: int, frame: Any) -> None:
         d.hits += 1
-        print(
-            f"\ninterrupt received while writing {what}; it is finished first "
-            "(kill -9 is safe too: the previous checkpoint is kept)",
-            flush=True,
-        )
+        print(f"\ninterrupt received while writing {what}; it is finished first "
+              "(kill -9 is safe too: the previous checkpoint is kept)", flush=True)
 
     old = signal.signal(signal.SIGINT, handler)
+    _saving += 1
     try:
         yield d
     finally:
+        _saving -= 1
         signal.signal(signal.SIGINT, old)
     if d.hits and reraise:
         raise KeyboardInterrupt
@@ -262,6 +319,10 @@ def _read_one(path: Path) -> Checkpoint:
 
 
 def _load_npz(fpath: Path, data: bytes) -> dict[str, np.ndarray]:
+    if data[:1] == b"\x80":  # the pickle protocol-2+ opcode
+        raise CheckpointError(f"{fpath}: is a pickle, which can run code; refused")
+    if data[:4] != b"PK\x03\x04" and data[:4] != b"PK\x05\x06":
+        raise CheckpointError(f"{fpath}: not a readable .npz (not a zip archive)")
     try:
         with np.load(io.BytesIO(data), allow_pickle=False) as z:
             out = {k: z[k] for k in z.files}

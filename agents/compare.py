@@ -334,6 +334,10 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, ValueError) as e:  # an unusable checkpoint
         print(f"agents.compare: error: {e}", file=sys.stderr)
         return 2
+    if not rows:
+        print("agents.compare: error: nothing was evaluated (no checkpoint for the chosen "
+              f"controllers in {ckdir})", file=sys.stderr)
+        return 2
     if not args.no_plots:
         plots(
             out,

@@ -109,7 +109,11 @@ class PPOPolicy:
         else:
             sub = folder / which
             if not sub.exists() and not checkpoint.prev_path(sub).exists():
-                checkpoint.read(folder)  # a pickle checkpoint gets its own message
+                if any((folder / f).exists() for f in checkpoint.LEGACY):
+                    checkpoint.read(folder)  # raises the pickle-checkpoint message
+                raise FileNotFoundError(
+                    f"{folder}: no checkpoint {which}/ here (nor a {checkpoint.MANIFEST})"
+                )
         ck = checkpoint.read(sub)
         cfg = sb3_state.config_of(ck)
         run_cfg = folder / "config.json"
@@ -353,23 +357,24 @@ def train(
     evaluator = FixedSetEval()
     start_steps = int(model.num_timesteps)
     interrupted = False
-    try:
-        model.learn(
-            total_timesteps=total,
-            callback=[evaluator, Checkpoint(config.eval_freq * 2)],
-            progress_bar=progress_bar,
-            reset_num_timesteps=ck is None,
-            tb_log_name="ppo",
-        )
-    except KeyboardInterrupt:
-        interrupted = True
-        print("interrupted: saving a checkpoint", flush=True)
-    wall = time.perf_counter() - t_start
-    # a second Ctrl-C waits for this save (the previous checkpoint is kept until it is done)
-    with checkpoint.sigint_deferred(reraise=False, what="the final checkpoint") as held:
+    with checkpoint.interrupt_guard() as guard:
+        try:
+            try:
+                model.learn(
+                    total_timesteps=total,
+                    callback=[evaluator, Checkpoint(config.eval_freq * 2)],
+                    progress_bar=progress_bar,
+                    reset_num_timesteps=ck is None,
+                    tb_log_name="ppo",
+                )
+            finally:
+                guard.stopping = True  # from here on Ctrl-C waits for the save
+        except KeyboardInterrupt:
+            interrupted = True
+            print("interrupted: saving a checkpoint", flush=True)
+        wall = time.perf_counter() - t_start
         save(run_dir / "model")
-    if held.hits:
-        interrupted = True
+    interrupted = interrupted or guard.hits > 0
     if not interrupted:
         try:
             evaluator._evaluate()

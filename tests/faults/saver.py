@@ -1,11 +1,12 @@
 """Save checkpoints in a loop until killed (the subprocess of the kill sweep).
 
-    python -m tests.faults.saver FOLDER SEED
+    python -m tests.faults.saver FOLDER SEED [naive]
 
 Generation g fills every array and statistic with g, so a checkpoint mixing two saves is
 detected. Before each file-system step of :func:`agents.checkpoint.write` it prints the
 step's name (so the parent knows where a kill landed) and sleeps a random 0-2 ms to widen
-the windows; after each completed save it prints ``saved g``.
+the windows; after each completed save it prints ``saved g``. ``naive`` writes the files
+in place instead (the way the old saves did), the control that shows the sweep can fail.
 """
 
 from __future__ import annotations
@@ -63,8 +64,35 @@ def _instrument(rng: np.random.Generator) -> None:
     checkpoint.shutil.rmtree = wrap("rmtree", shutil.rmtree)  # type: ignore[attr-defined]
 
 
+def naive_write(path: Path, manifest: dict[str, Any], arrays: dict[str, Any],
+                documents: dict[str, Any]) -> None:
+    """Overwrite each file in place, the manifest last (no temporary copy, no swap)."""
+    import hashlib
+    import io
+    import json
+
+    path.mkdir(parents=True, exist_ok=True)
+    blobs = {}
+    for name, arrs in arrays.items():
+        buf = io.BytesIO()
+        np.savez(buf, **arrs)
+        blobs[name] = buf.getvalue()
+    for name, doc in documents.items():
+        blobs[name] = json.dumps(doc).encode()
+    files = {n: hashlib.sha256(b).hexdigest() for n, b in blobs.items()}
+    blobs[checkpoint.MANIFEST] = json.dumps(
+        {**manifest, "format": checkpoint.FORMAT, "files": files}).encode()
+    for name, data in blobs.items():
+        with open(path / name, "wb") as f:
+            for k in range(0, len(data), 65536):
+                f.write(data[k : k + 65536])
+                f.flush()
+                os.fsync(f.fileno())
+
+
 def main() -> None:
     folder, seed = Path(sys.argv[1]), int(sys.argv[2])
+    write = naive_write if sys.argv[3:] == ["naive"] else checkpoint.write
     rng = np.random.default_rng(seed)
     target = folder / "model"
     try:
@@ -73,7 +101,7 @@ def main() -> None:
         g = 1
     _instrument(rng)
     while True:
-        checkpoint.write(target, {"task": "Stabilize", "num_timesteps": g, "config": {}},
+        write(target, {"task": "Stabilize", "num_timesteps": g, "config": {}},
                          arrays_of(g), documents_of(g))
         print(f"saved {g}", flush=True)
         g += 1

@@ -12,14 +12,17 @@ from __future__ import annotations
 import collections
 import dataclasses
 import os
+import shutil
 import signal
 import subprocess
 import sys
 import time
 import warnings
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import pytest
 
 from agents import checkpoint
 
@@ -54,13 +57,14 @@ def _wait_for(proc: subprocess.Popen[str], prefix: str, timeout: float) -> list[
     raise AssertionError(f"no {prefix!r} within {timeout} s; output: {lines[-20:]}")
 
 
-def test_sigkill_during_saves_never_loses_the_last_good_checkpoint(tmp_path: Path) -> None:
-    rng = np.random.default_rng(SWEEP_SEED)
-    folder = tmp_path / "run"
+def kill_sweep(folder: Path, kills: int, seed: int, naive: bool = False) -> dict[str, Any]:
+    """SIGKILL the saver ``kills`` times at random moments; count lost checkpoints."""
+    rng = np.random.default_rng(seed)
     phases: collections.Counter[str] = collections.Counter()
     lost, fallbacks, last_done = 0, 0, 0
-    for k in range(KILLS):
-        proc = _spawn(["-m", "tests.faults.saver", str(folder), str(k)])
+    for k in range(kills):
+        proc = _spawn(["-m", "tests.faults.saver", str(folder), str(k),
+                       *(["naive"] if naive else [])])
         lines = _wait_for(proc, "saved", timeout=30.0)  # one complete save first
         time.sleep(rng.uniform(0.0, 0.25))
         proc.send_signal(signal.SIGKILL)
@@ -74,26 +78,42 @@ def test_sigkill_during_saves_never_loses_the_last_good_checkpoint(tmp_path: Pat
             warnings.simplefilter("always")
             try:
                 g = generation(checkpoint.read(folder / "model"))
-            except (OSError, checkpoint.CheckpointError):
+            except (OSError, checkpoint.CheckpointError, AssertionError):
                 lost += 1
+                if naive:  # start the next round from a clean folder
+                    shutil.rmtree(folder / "model")
                 continue
         fallbacks += bool(caught)
         # the surviving one is the last completed save or the one being committed
         if g not in (last_done, last_done + 1):
             lost += 1
-    print(f"\nkill sweep: {KILLS} kills, {lost} checkpoints lost, {fallbacks} fallbacks to "
-          f"the previous copy, last save {last_done}; kill landed after: {dict(phases)}")
-    assert lost == 0
-    # the kills landed inside the save, not only between saves
-    assert sum(n for p, n in phases.items() if p.startswith("phase")) >= KILLS // 2
+    return {"kills": kills, "lost": lost, "fallbacks": fallbacks, "last_save": last_done,
+            "phases": dict(phases)}
+
+
+def test_sigkill_during_saves_never_loses_the_last_good_checkpoint(tmp_path: Path) -> None:
+    r = kill_sweep(tmp_path / "run", KILLS, SWEEP_SEED)
+    print(f"\nkill sweep: {r}")
+    assert r["lost"] == 0
+    # the kills landed inside the save (between its file-system steps), not only between
+    # saves
+    inside = sum(n for p, n in r["phases"].items() if p.startswith("phase"))
+    assert inside >= KILLS // 2
+
+
+def test_the_sweep_catches_in_place_saves(tmp_path: Path) -> None:
+    """Control: the same sweep on saves that overwrite files in place loses checkpoints."""
+    r = kill_sweep(tmp_path / "run", 8, SWEEP_SEED + 7, naive=True)
+    print(f"\nin-place control: {r}")
+    assert r["lost"] >= 2
 
 
 TINY = dict(n_envs=4, n_steps=64, batch_size=128, n_epochs=1, eval_freq=256, eval_cases=1,
             env_kwargs={"turbulence": "none"})
 
 
-def _train_cmd(out: Path, steps: int) -> list[str]:
-    sets = [f"--set=n_steps={TINY['n_steps']}", f"--set=batch_size={TINY['batch_size']}",
+def _train_cmd(out: Path, steps: int, *extra: str) -> list[str]:
+    sets = [*extra, f"--set=n_steps={TINY['n_steps']}", f"--set=batch_size={TINY['batch_size']}",
             "--set=n_epochs=1", '--set=env_kwargs={"turbulence": "none"}']
     return ["train.py", "--task", "Stabilize", "--timesteps", str(steps), "--n-envs", "4",
             "--eval-freq", "256", "--eval-cases", "1", "--out", str(out), "--no-progress",
@@ -123,18 +143,22 @@ def test_sigkill_during_training_then_resume(tmp_path: Path) -> None:
     assert checkpoint.read(out / "model").num_timesteps == meta["timesteps"]
 
 
-def test_two_ctrl_c_still_leave_a_model(tmp_path: Path) -> None:
+@pytest.mark.parametrize("gap", [0.0, 0.02, 0.3])
+def test_two_ctrl_c_still_leave_a_model(tmp_path: Path, gap: float) -> None:
+    """A new run (no checkpoint of model/ yet) stopped by two Ctrl-C's ``gap`` s apart."""
     out = tmp_path / "run"
-    proc = _spawn(_train_cmd(out, 10**7))
+    # a large network makes the final save long enough (~0.1 s) for the second Ctrl-C
+    proc = _spawn(_train_cmd(out, 10**7, "--set=net_arch=[1024,1024]"))
     t_end = time.monotonic() + 120
     while not (out / "learning_curve.csv").exists() and time.monotonic() < t_end:
         time.sleep(0.05)
-    time.sleep(1.0)  # training under way, no checkpoint of model/ yet
+    time.sleep(0.5)  # training under way
     proc.send_signal(signal.SIGINT)
-    time.sleep(0.01)
+    time.sleep(gap)
     proc.send_signal(signal.SIGINT)
     out_text, _ = proc.communicate(timeout=120)
-    assert proc.returncode == 130, out_text[-2000:]
+    # 130 from train.py, or killed by the second SIGINT once train() had returned
+    assert proc.returncode in (130, -signal.SIGINT), out_text[-2000:]
     ck = checkpoint.read(out / "model")
     assert ck.num_timesteps > 0
-    assert "interrupt" in out_text
+    assert "interrupted" in out_text
