@@ -99,9 +99,12 @@ class PPOPolicy:
         if which not in WHICH:
             raise ValueError(f"which must be one of {WHICH}, got {which!r}")
         folder = Path(folder)
-        if not folder.is_dir():
+        is_checkpoint = (folder / checkpoint.MANIFEST).exists() or (
+            not folder.exists() and checkpoint.prev_path(folder).is_dir()  # killed mid-swap
+        )
+        if not folder.is_dir() and not is_checkpoint:
             raise FileNotFoundError(f"{folder}: no such checkpoint or run folder")
-        if (folder / checkpoint.MANIFEST).exists():
+        if is_checkpoint:
             if which != "model":
                 raise ValueError(f"{folder} is a checkpoint folder; which={which!r} applies "
                                  "to run folders")

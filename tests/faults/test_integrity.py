@@ -145,3 +145,16 @@ def test_to_sb3_gives_the_same_actions_without_unpickling() -> None:
     a_sb3, _ = model.predict(obs, deterministic=True)
     a_own, _ = policy.model.predict(obs, deterministic=True)
     np.testing.assert_array_equal(a_sb3, a_own)
+
+
+def test_load_falls_back_to_the_previous_copy(fx: P.Fixtures) -> None:
+    """A save killed between its two renames leaves only .model.prev: both a run-folder
+    and a checkpoint-folder load find it, with a warning."""
+    import os
+
+    run = fx.copy_run("mid_swap")
+    os.rename(run / "model", run / ".model.prev")
+    with pytest.warns(UserWarning, match="previous complete checkpoint"):
+        P.load(run)
+    with pytest.warns(UserWarning, match="previous complete checkpoint"):
+        P.load(run / "model")
