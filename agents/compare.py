@@ -255,7 +255,8 @@ def learning_curves(out: Path, tasks: tuple[str, ...], checkpoints: Path) -> Non
             path = checkpoints / f"{prefix}_{task.lower()}" / "learning_curve.csv"
             if not path.exists():
                 continue
-            data = np.genfromtxt(path, delimiter=",", names=True)
+            # a run killed while appending may end in a partial row: skip it
+            data = np.genfromtxt(path, delimiter=",", names=True, invalid_raise=False)
             ax.plot(
                 np.atleast_1d(data["timesteps"]),
                 np.atleast_1d(data["eval_success"]),

@@ -158,3 +158,33 @@ def test_load_falls_back_to_the_previous_copy(fx: P.Fixtures) -> None:
         P.load(run)
     with pytest.warns(UserWarning, match="previous complete checkpoint"):
         P.load(run / "model")
+
+
+def test_convert_turns_a_trusted_pickle_run_into_plain_data(fx: P.Fixtures,
+                                                           tmp_path: Path) -> None:
+    """An old-format run (SB3 model.zip + pickled VecNormalize) converts bit for bit."""
+    import shutil
+
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from agents import checkpoint, convert, sb3_state
+    from alsr_gym.envs.sb3 import AutogyroSB3VecEnv
+
+    old = tmp_path / "old_run"
+    old.mkdir()
+    for f in ("config.json", "learning_curve.csv"):
+        shutil.copy2(fx.run / f, old / f)
+    ck = checkpoint.read(fx.run / "model")
+    sb3_state.to_sb3(fx.run / "model").save(old / "model.zip")
+    vn = VecNormalize(AutogyroSB3VecEnv("Stabilize", 1, turbulence="none"))
+    sb3_state.apply_normalizer(sb3_state.normalizer(ck), vn)
+    vn.save(str(old / "vecnormalize.pkl"))
+    with contextlib.redirect_stdout(io.StringIO()):
+        convert.convert_run(old, remove_pickles=True)
+    new = checkpoint.read(old / "model")
+    for name, arrays in ck.arrays.items():
+        assert new.arrays[name].keys() == arrays.keys()
+        assert all(np.array_equal(new.arrays[name][k], a) for k, a in arrays.items())
+    assert new.documents["vecnormalize.json"]["obs_rms"] == ck.documents[
+        "vecnormalize.json"]["obs_rms"]
+    assert not (old / "model.zip").exists() and not (old / "vecnormalize.pkl").exists()
