@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from alsr_gym import ENV_PRESETS, ENV_VERSION, env_id
 from alsr_gym.envs import EVALUATION_LEVELS, evaluation_set
 
 from .evaluate import RandomPolicy, ZeroPolicy, evaluate, run_episode, summarize
@@ -30,22 +31,44 @@ TASKS = ("Stabilize", "Recovery", "Landing")
 CONTROLLERS = ("open", "random", "lqr", "lqr_ekf", "ppo", "residual")
 
 
-def make_controller(kind: str, task: str, checkpoints: Path) -> Any | None:
-    """A controller by short name, or None when its checkpoint is missing."""
+def checkpoint_env_version(folder: Path) -> str:
+    """The env version a shipped checkpoint was trained on (``published.json``; v0 when
+    it does not say: every checkpoint from before the v1 ids)."""
+    import json
+
+    published = folder.parent / "published.json"
+    if published.exists():
+        entry = json.loads(published.read_text()).get(folder.name, {})
+        return str(entry.get("env_version", "v0"))
+    return "v0"
+
+
+def make_controller(
+    kind: str, task: str, checkpoints: Path, version: str = ENV_VERSION
+) -> Any | None:
+    """A controller by short name for the env ids of ``version``, or None when its
+    checkpoint is missing or was trained on another env version (said on stdout)."""
     if kind == "open":
         return ZeroPolicy()
     if kind == "random":
         return RandomPolicy(seed=0)
+    preset_name = ENV_PRESETS[version]
     if kind in ("lqr", "lqr_ekf"):
         from baselines import LQRController
 
-        return LQRController(task, "none" if kind == "lqr" else "ekf")
+        return LQRController(task, "none" if kind == "lqr" else "ekf", preset_name=preset_name)
     from .ppo import PPOPolicy
 
     folder = checkpoints / (f"ppo_{task.lower()}" if kind == "ppo" else f"residual_{task.lower()}")
     if not folder.exists():
         return None
-    return PPOPolicy.load(folder)  # a folder that is there but unusable is an error
+    trained_on = checkpoint_env_version(folder)
+    if trained_on != version:
+        print(f"{task}: {folder} was trained on the {trained_on} envs, not {version}; "
+              "withdrawn here until it is retrained", flush=True)
+        return None
+    # a folder that is there but unusable is an error
+    return PPOPolicy.load(folder, base_preset=preset_name)
 
 
 def _task_metric(task: str, r: dict[str, Any]) -> str:
@@ -73,19 +96,22 @@ def compare(
     kinds: tuple[str, ...],
     checkpoints: Path,
     stem: str = "comparison",
+    version: str = ENV_VERSION,
 ) -> list[dict[str, Any]]:
-    """Evaluate every controller kind on every task and level; write ``stem``.md/.csv."""
+    """Evaluate every controller kind on every task and level of the env ids of
+    ``version``; write ``stem``.md/.csv."""
     rows: list[dict[str, Any]] = []
     for task in tasks:
         for kind in kinds:
-            ctrl = make_controller(kind, task, checkpoints)
+            ctrl = make_controller(kind, task, checkpoints, version)
             if ctrl is None:
                 print(f"{task}: no checkpoint for {kind}, skipped", flush=True)
                 continue
             for level in levels:
                 t0 = time.perf_counter()
-                s = summarize(evaluate(ctrl, task, level, cases))
+                s = summarize(evaluate(ctrl, task, level, cases, version=version))
                 row: dict[str, Any] = {
+                    "env_version": version,
                     "task": task,
                     "controller": getattr(ctrl, "name", kind),
                     "kind": kind,
@@ -119,8 +145,10 @@ def write_tables(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         w.writerows(rows)
+    versions = sorted({str(r.get("env_version", "v0")) for r in rows}) or [ENV_VERSION]
     md = [
-        "# Controllers on the fixed evaluation sets (v0)",
+        f"# Controllers on the fixed evaluation sets (env {', '.join(versions)}, "
+        "evaluation set v0)",
         "",
         f"{cases} cases per task and turbulence level; success with its 95 % Wilson "
         "interval; metric means over the episodes that have them.",
@@ -160,6 +188,7 @@ def plots(
     kinds: tuple[str, ...],
     checkpoints: Path,
     histories: bool = True,
+    version: str = ENV_VERSION,
 ) -> None:
     """Success against turbulence; optionally time histories and learning curves."""
     import gymnasium as gym
@@ -216,13 +245,13 @@ def plots(
         present = [
             k
             for k in kinds
-            if k not in ("random",) and make_controller(k, task, checkpoints) is not None
+            if k not in ("random",) and make_controller(k, task, checkpoints, version) is not None
         ]
         cases = evaluation_set(task, "moderate", 3)
         fig, axes = plt.subplots(3, len(cases), figsize=(5 * len(cases), 7.5), squeeze=False)
-        env = gym.make(f"ALSR/{task}-v0")
+        env = gym.make(env_id(task, version))
         for kind in present:
-            ctrl = make_controller(kind, task, checkpoints)
+            ctrl = make_controller(kind, task, checkpoints, version)
             for c, (seed, opts) in enumerate(cases):
                 m = run_episode(env, ctrl, seed, opts, record=True)
                 st = m["states"]
@@ -280,7 +309,8 @@ def merge(out: Path, parts: list[Path], cases: int, checkpoints: Path) -> None:
     rows: list[dict[str, Any]] = []
     for part in parts:
         for r in csv.DictReader(open(part / "comparison.csv")):
-            rows.append({k: (float(v) if k not in ("task", "controller", "kind", "turbulence")
+            rows.append({k: (float(v) if k not in ("task", "controller", "kind", "turbulence",
+                                                    "env_version")
                              and v not in ("",) else v) for k, v in r.items()})
         for png in part.glob("time_histories_*.png"):
             if part != out:
@@ -303,6 +333,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--cases", type=int, default=100)
     p.add_argument("--controllers", nargs="+", default=list(CONTROLLERS), choices=CONTROLLERS)
     p.add_argument("--checkpoints", default="checkpoints")
+    p.add_argument("--env-version", default=ENV_VERSION, choices=sorted(ENV_PRESETS),
+                   help="env ids to score on (default the current one)")
     p.add_argument("--no-plots", action="store_true")
     p.add_argument("--merge", nargs="+", default=None, metavar="DIR",
                    help="combine finished comparison folders into --out instead of running")
@@ -331,6 +363,7 @@ def main(argv: list[str] | None = None) -> int:
             args.cases,
             tuple(args.controllers),
             ckdir,
+            version=args.env_version,
         )
     except (OSError, ValueError) as e:  # an unusable checkpoint
         print(f"agents.compare: error: {e}", file=sys.stderr)
@@ -347,6 +380,7 @@ def main(argv: list[str] | None = None) -> int:
             tuple(args.levels),
             tuple(args.controllers),
             Path(args.checkpoints),
+            version=args.env_version,
         )
     print(f"wrote {out / 'comparison.md'} ({time.perf_counter() - t0:.0f} s)")
     return 0

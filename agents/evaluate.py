@@ -17,7 +17,7 @@ from typing import Any, Protocol
 import gymnasium as gym
 import numpy as np
 
-import alsr_gym  # noqa: F401  (registers the ids)
+from alsr_gym import ENV_VERSION, env_id  # importing alsr_gym registers the ids
 from alsr_gym.envs import evaluation_set
 
 
@@ -115,9 +115,11 @@ def evaluate(
     n_cases: int = 100,
     env_kwargs: dict[str, Any] | None = None,
     progress: Callable[[int, int], None] | None = None,
+    version: str = ENV_VERSION,
 ) -> list[dict[str, Any]]:
-    """Run ``controller`` on the first ``n_cases`` of a task's fixed set at one level."""
-    env = gym.make(f"ALSR/{task}-v0", **(env_kwargs or {}))
+    """Run ``controller`` on the first ``n_cases`` of a task's fixed set at one level,
+    on the env id of ``version`` (default the current one)."""
+    env = gym.make(env_id(task, version), **(env_kwargs or {}))
     out = []
     cases = evaluation_set(task, turbulence, n_cases)
     for k, (seed, opts) in enumerate(cases):

@@ -54,6 +54,7 @@ class PPOPolicy:
         epsilon: float = 1e-8,
         residual_scale: float | None = None,
         task: str | None = None,
+        base_preset: str = "alsr_av",
     ) -> None:
         self.model = model
         self.mean = np.asarray(obs_rms.mean)
@@ -64,7 +65,8 @@ class PPOPolicy:
         if residual_scale is not None:
             from baselines.controller import LQRController
 
-            self.base = LQRController.for_task(task or "Stabilize")
+            # the residual's base controller, designed on the preset of the env it flies
+            self.base = LQRController.for_task(task or "Stabilize", preset_name=base_preset)
             self.name = "residual PPO"
 
     def reset(self) -> None:
@@ -86,9 +88,13 @@ class PPOPolicy:
         return np.asarray(a, dtype=np.float32), state
 
     @classmethod
-    def load(cls, folder: str | Path, which: str = "model") -> PPOPolicy:
+    def load(
+        cls, folder: str | Path, which: str = "model", base_preset: str = "alsr_av"
+    ) -> PPOPolicy:
         """Load a checkpoint: ``folder/model`` of a run folder (``which="best"``:
         ``folder/best``), or ``folder`` itself when it is a checkpoint folder.
+        ``base_preset``: the preset of the env the policy flies, for a residual policy's
+        LQR base (``alsr_av_v0`` for the ALSR/*-v0 ids).
 
         Nothing from the files is executed (see :mod:`agents.checkpoint`). Raises
         FileNotFoundError when there is no checkpoint and
@@ -136,7 +142,7 @@ class PPOPolicy:
         policy.set_training_mode(False)
         rms = _Stats(norm["obs_rms"]["mean"], norm["obs_rms"]["var"])
         scale = cfg.residual_scale if cfg.residual else None
-        return cls(policy, rms, norm["clip_obs"], norm["epsilon"], scale, cfg.task)
+        return cls(policy, rms, norm["clip_obs"], norm["epsilon"], scale, cfg.task, base_preset)
 
 
 @dataclass(frozen=True)

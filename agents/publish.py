@@ -19,6 +19,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from alsr_gym import ENV_VERSION
+
 from .evaluate import evaluate, summarize
 from .ppo import PPOPolicy
 
@@ -68,7 +70,8 @@ def publish(runs: list[str], dest: str | Path = "checkpoints") -> dict[str, dict
         task = ck.task
         s = summarize(evaluate(pol, task, LEVEL, CASES))
         published[src.name] = {"task": task, "turbulence": LEVEL, "cases": CASES,
-                               "success": s.success, "return": s.metrics["return"][0]}
+                               "success": s.success, "return": s.metrics["return"][0],
+                               "env_version": ENV_VERSION}
         print(f"{src.name}: success {s.success:.2f}, return {s.metrics['return'][0]:.2f}")
         text = json.dumps(published, indent=1, sort_keys=True)
         checkpoint.write_bytes_atomic(path, text.encode())

@@ -105,14 +105,19 @@ def _calibrate(args: argparse.Namespace) -> int:
     from .analysis.calibrate import (
         DEFAULT_UNKNOWNS,
         IDENTIFIABLE_UNKNOWNS,
+        LIVE_WEIGHTS,
+        Weights,
         calibrate,
         full_physics_start,
         print_progress,
     )
 
+    weights = Weights()
     if args.physics == "full":
         base = full_physics_start(args.variant)
         unknowns = IDENTIFIABLE_UNKNOWNS
+        if args.variant == "live":
+            weights = LIVE_WEIGHTS
     else:
         base = preset("alsr_av_section5")
         base = replace(
@@ -124,7 +129,10 @@ def _calibrate(args: argparse.Namespace) -> int:
             ),
         )
         unknowns = DEFAULT_UNKNOWNS
-    res = calibrate(base, unknowns, progress=print_progress, max_evaluations=args.max_evaluations)
+    res = calibrate(
+        base, unknowns, weights=weights, progress=print_progress,
+        max_evaluations=args.max_evaluations,
+    )
     print(res.report())
     if args.json:
         import json

@@ -137,8 +137,10 @@ class LQRController:
         self.reset()
 
     @classmethod
-    def for_task(cls, task: str, estimator: str = "ekf") -> LQRController:
-        return cls(task, estimator)
+    def for_task(
+        cls, task: str, estimator: str = "ekf", preset_name: str = "alsr_av"
+    ) -> LQRController:
+        return cls(task, estimator, preset_name=preset_name)
 
     def reset(self) -> None:
         self._started = False

@@ -121,19 +121,47 @@ def design_model(lin: LinearModel, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact discrete augmented model (19 x 19, 19 x 7) at step ``dt``."""
     a = lin.A[np.ix_(_IDX, _IDX)] * np.outer(_SIGN, _SIGN)
     b = lin.B[_IDX, :] * _SIGN[:, None]
-    m = np.zeros((NZ + 7, NZ + 7))
-    m[:NZ, :NZ], m[:NZ, NZ:] = a * dt, b * dt
+    return _with_actuators(a, b, dt)
+
+
+def _with_actuators(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact ZOH of (a, b) at ``dt`` with the env's seven first-order actuators appended."""
+    n = a.shape[0]
+    m = np.zeros((n + 7, n + 7))
+    m[:n, :n], m[:n, n:] = a * dt, b * dt
     e = expm(m)
-    phi, gam = e[:NZ, :NZ], e[:NZ, NZ:]
+    phi, gam = e[:n, :n], e[:n, n:]
     alpha = 1.0 - np.exp(-dt / _TAU)
-    ad = np.zeros((NZ + 7, NZ + 7))
-    bd = np.zeros((NZ + 7, 7))
-    ad[:NZ, :NZ] = phi
-    ad[:NZ, NZ:] = gam * (1.0 - alpha)
-    ad[NZ:, NZ:] = np.diag(1.0 - alpha)
-    bd[:NZ, :] = gam * alpha
-    bd[NZ:, :] = np.diag(alpha)
+    ad = np.zeros((n + 7, n + 7))
+    bd = np.zeros((n + 7, 7))
+    ad[:n, :n] = phi
+    ad[:n, n:] = gam * (1.0 - alpha)
+    ad[n:, n:] = np.diag(1.0 - alpha)
+    bd[:n, :] = gam * alpha
+    bd[n:, :] = np.diag(alpha)
     return ad, bd
+
+
+def closed_loop_with_flap_lag(
+    point: DesignPoint, params: AircraftParams, dt: float = 0.02, tau: float | None = None
+) -> np.ndarray:
+    """Discrete closed-loop eigenvalues of the design point's gain on the plant whose disc
+    tilt lags by the flap time constant (:mod:`alsr_gym.analysis.flapping`).
+
+    The controller never sees the two flap states; everything else is as designed.
+    """
+    from alsr_gym.analysis.flapping import flap_lag_linear
+
+    lag = flap_lag_linear(params, point.x_trim, point.u_trim, tau)
+    idx = [*_IDX, 13, 14]
+    sign = np.concatenate([_SIGN, [1.0, 1.0]])
+    a = lag.A[np.ix_(idx, idx)] * np.outer(sign, sign)
+    b = lag.B[idx, :] * sign[:, None]
+    ad, bd = _with_actuators(a, b, dt)
+    k = np.zeros((7, NZ + 2 + 7))
+    k[:, :NZ] = point.K[:, :NZ]
+    k[:, NZ + 2 :] = point.K[:, NZ:]
+    return np.linalg.eigvals(ad - bd @ k)
 
 
 def dlqr(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray) -> np.ndarray:
@@ -235,6 +263,7 @@ __all__ = [
     "DesignPoint",
     "GainSchedule",
     "closed_loop_modes",
+    "closed_loop_with_flap_lag",
     "design",
     "design_model",
     "dlqr",

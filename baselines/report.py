@@ -20,7 +20,16 @@ from scipy.optimize import linear_sum_assignment
 
 from alsr_gym.envs import EVALUATION_LEVELS
 
-from .lqr import _IDX, _SIGN, DESIGN_STATES, NZ, DesignPoint, regulated_states, schedule
+from .lqr import (
+    _IDX,
+    _SIGN,
+    DESIGN_STATES,
+    NZ,
+    DesignPoint,
+    closed_loop_with_flap_lag,
+    regulated_states,
+    schedule,
+)
 
 TASKS = ("Stabilize", "Recovery", "Landing")
 _CHAR = {
@@ -82,8 +91,9 @@ def design_report(out: Path) -> dict[str, Any]:
     lines = [
         "# LQR stability augmentation: design report",
         "",
-        "Designed from the model's own trim and linearisation (preset `alsr_av`, live "
-        "inflow), Bryson weights from `baselines.lqr.MAX_DEVIATION` / `MAX_COMMAND`, "
+        "Designed from the model's own trim and linearisation (preset `alsr_av`: v1, live "
+        "inflow, the ALSR/*-v1 envs' model), Bryson weights from "
+        "`baselines.lqr.MAX_DEVIATION` / `MAX_COMMAND`, "
         "`control.dlqr` on the exact zero-order-hold model at 50 Hz with the actuators. "
         "Eigenvalues below are continuous-time (1/s), regulated states only, ideal "
         "actuators for the naming; the stability column is the discrete closed loop "
@@ -138,6 +148,30 @@ def design_report(out: Path) -> dict[str, Any]:
             worst.append(zmax)
             lines.append(f"| {v:.1f} | {zmax:.5f} | {slow:+.4f} |")
         result.setdefault("stability", {})[task] = {"speeds": speeds.tolist(), "max_z": worst}
+        # the same gains on the plant whose disc tilt lags by 16 / (gamma Omega)
+        lines += [
+            "",
+            "With the first-order flap lag the model leaves out (`alsr_gym.analysis.flapping`;"
+            " the controller does not see it): least-damped closed-loop root (faster than "
+            "0.3 1/s) and largest |z| over the non-integrator roots, quasi-static / lagged.",
+            "",
+            "| V (m/s) | least zeta | least-damped root (1/s) | largest |z| |",
+            "|---|---|---|---|",
+        ]
+        for p in sched.points:
+            cells = []
+            for ev in (np.linalg.eigvals(p.closed_loop_discrete()),
+                       closed_loop_with_flap_lag(p, params, sched.dt)):
+                sc = np.log(ev.astype(complex)) / sched.dt
+                sc = sc[np.abs(sc) > 0.3]
+                i = int(np.argmin(-sc.real / np.abs(sc)))
+                zm = np.abs(ev)[np.abs(np.abs(ev) - 1.0) > 1e-9].max()
+                cells.append((-sc[i].real / abs(sc[i]), sc[i], zm))
+            (z0, s0, m0), (z1, s1, m1) = cells
+            lines.append(
+                f"| {p.airspeed:g} | {z0:.3f} / {z1:.3f} | {s0.real:+.2f}{abs(s0.imag):+.2f}i / "
+                f"{s1.real:+.2f}{abs(s1.imag):+.2f}i | {m0:.5f} / {m1:.5f} |"
+            )
         axes[t_i].set_title(f"{task}: x open loop, o closed loop")
         axes[t_i].set_xlim(-12, 1)
         axes[t_i].axvline(0, color="k", lw=0.6)

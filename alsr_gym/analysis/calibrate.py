@@ -5,7 +5,8 @@ Residuals (each divided by the paper's tolerance, so 1 means "at the tolerance")
 - Table 1, at each of the three airspeeds: theta, theta_0, A1, B1 over 0.5 deg, and
   T_prop over 3 % of the paper's value;
 - Table 2, at 53 m/s: real and imaginary parts of each of the six modes over
-  10 % of |lambda_paper|;
+  10 % of |lambda_paper|, and each mode's stability (the sign of its real part) as a
+  one-sided residual, zero once right by a fifth of the paper's real part;
 - Tables 4-6 (autogyro rows), at each trim: dp/dt per deg of A1, dq/dt per deg of B1,
   dr/dt per deg of rudder over 10 %; the 34 m/s elevator value over 15 %;
 - Fig. 2: the sign of the nonlinear model's rotor-speed change 1 s after a +0.25 deg
@@ -75,8 +76,21 @@ class Unknown:
     reason: str = ""
 
 
+# Derived unknowns that keep a physical constraint satisfied by construction (the fit
+# moves the slack, never across the constraint): applied after every plain path.
+#   mass.izz_slack: I_zz = I_xx + I_yy - MIN_INERTIA_HEIGHT_SPREAD - slack (slack >= 0)
+#   rotor.polar_inertia_slack: J = N I_beta + MIN_HUB_POLAR_INERTIA + slack (slack >= 0)
+DERIVED_PATHS = ("mass.izz_slack", "rotor.polar_inertia_slack")
+
+
 def get_param(params: AircraftParams, path: str) -> float:
-    """Value of a dotted parameter path such as ``"mass.ixx"``."""
+    """Value of a dotted parameter path such as ``"mass.ixx"`` (or a derived slack)."""
+    if path == "mass.izz_slack":
+        m = params.mass
+        return m.ixx + m.iyy - MIN_INERTIA_HEIGHT_SPREAD - m.izz
+    if path == "rotor.polar_inertia_slack":
+        r = params.rotor
+        return r.polar_inertia - r.n_blades * r.blade_flap_inertia() - MIN_HUB_POLAR_INERTIA
     obj: Any = params
     for part in path.split("."):
         obj = getattr(obj, part)
@@ -85,6 +99,14 @@ def get_param(params: AircraftParams, path: str) -> float:
 
 def set_param(params: AircraftParams, path: str, value: float) -> AircraftParams:
     """A copy of ``params`` with the dotted ``path`` set to ``value`` (validated)."""
+    if path == "mass.izz_slack":
+        m = params.mass
+        izz = m.ixx + m.iyy - MIN_INERTIA_HEIGHT_SPREAD - value
+        return replace(params, mass=replace(m, izz=izz))
+    if path == "rotor.polar_inertia_slack":
+        r = params.rotor
+        j = r.n_blades * r.blade_flap_inertia() + MIN_HUB_POLAR_INERTIA + value
+        return replace(params, rotor=replace(r, polar_inertia=j))
     parts = path.split(".")
     changes: dict[str, Any]
     if len(parts) == 1:
@@ -98,8 +120,17 @@ def set_param(params: AircraftParams, path: str, value: float) -> AircraftParams
 
 
 def with_values(params: AircraftParams, values: Mapping[str, float]) -> AircraftParams:
-    """Apply several dotted-path values at once."""
-    for path, v in values.items():
+    """Apply several dotted-path values at once (derived slacks last)."""
+    values = dict(values)
+    if "mass.izz_slack" in values:
+        # the inertias in one step, so that no intermediate set breaks the triangle rule
+        m = params.mass
+        ixx = values.pop("mass.ixx", m.ixx)
+        iyy = values.pop("mass.iyy", m.iyy)
+        izz = ixx + iyy - MIN_INERTIA_HEIGHT_SPREAD - values.pop("mass.izz_slack")
+        values.pop("mass.izz", None)
+        params = replace(params, mass=replace(m, ixx=ixx, iyy=iyy, izz=izz))
+    for path, v in sorted(values.items(), key=lambda kv: kv[0] in DERIVED_PATHS):
         params = set_param(params, path, v)
     return params
 
@@ -111,32 +142,42 @@ class Weights:
     trim_angles: float = 1.0
     trim_thrust: float = 1.0
     eigenvalues: float = 1.0
+    stability: float = 1.0
     control: float = 1.0
     fig2: float = 1.0
     constraints: float = 10.0
 
 
-def principal_inertias(params: AircraftParams) -> tuple[float, float, float]:
-    """Principal moments of inertia (kg m^2): I_yy and the two of the x-z plane."""
-    m = params.mass
-    ixx, izz, ixz = m.ixx, m.izz, m.ixz
-    mean, half = 0.5 * (ixx + izz), math.hypot(0.5 * (ixx - izz), ixz)
-    return mean - half, m.iyy, mean + half
+# The live inflow's induced-velocity feedback damps the rotor-speed loop, so no physical
+# live-inflow parameter set has the paper's unstable phugoid (docs/model.md): its fit does
+# not weight the stability signs, which would otherwise trade every other target for it.
+LIVE_WEIGHTS = Weights(stability=0.0)
 
 
 def physical_constraints(params: AircraftParams) -> dict[str, float]:
-    """Margins of the physical constraints (>= 0 when satisfied), in their own units.
+    """Margins of the physical constraints (>= 0 when satisfied), in kg m^2.
 
-    - ``inertia height spread``: I_1 + I_2 - I_3 - MIN_INERTIA_HEIGHT_SPREAD over the
-      principal moments, largest last (kg m^2); each principal moment no larger than the
-      sum of the other two, with room for the rotor's and the fuselage's height;
-    - ``J >= blades + hub``: J - N I_beta - MIN_HUB_POLAR_INERTIA (kg m^2).
+    The body-axis inertias of a rigid body satisfy I_xx + I_yy - I_zz = 2 sum m z^2 and
+    the two other permutations (2 sum m y^2, 2 sum m x^2): each moment no larger than the
+    sum of the other two, by the body's spread along the third axis. Floors:
+
+    - ``vertical spread``: 2 sum m z^2 >= MIN_INERTIA_HEIGHT_SPREAD (rotor and fuselage
+      height);
+    - ``lateral spread``: 2 sum m y^2 >= J (the rotor alone, averaged over a turn, has
+      sum m y^2 = J / 2);
+    - ``longitudinal spread``: 2 sum m x^2 >= J (likewise);
+    - ``J >= blades + hub``: J - N I_beta - MIN_HUB_POLAR_INERTIA.
+
+    I_xz is left out of the sums (it is a few per cent of I_xx in every preset).
     """
-    i1, i2, i3 = sorted(principal_inertias(params))
-    blades = params.rotor.n_blades * params.rotor.blade_flap_inertia()
+    m, r = params.mass, params.rotor
+    j = r.polar_inertia
+    blades = r.n_blades * r.blade_flap_inertia()
     return {
-        "inertia height spread": i1 + i2 - i3 - MIN_INERTIA_HEIGHT_SPREAD,
-        "J >= blades + hub": params.rotor.polar_inertia - blades - MIN_HUB_POLAR_INERTIA,
+        "vertical spread": m.ixx + m.iyy - m.izz - MIN_INERTIA_HEIGHT_SPREAD,
+        "lateral spread": m.ixx + m.izz - m.iyy - j,
+        "longitudinal spread": m.iyy + m.izz - m.ixx - j,
+        "J >= blades + hub": j - blades - MIN_HUB_POLAR_INERTIA,
     }
 
 
@@ -263,12 +304,18 @@ class _Objective:
             ]
         for m in MODE_NAMES:
             names += [f"eig.{m}.re", f"eig.{m}.im"]
+        names += [f"eig.{m}.sign" for m in MODE_NAMES]
         for crow in CONTROL_TABLE:
             v = round(crow.airspeed)
             names += [f"ctrl{v}.dp/dA1", f"ctrl{v}.dq/dB1", f"ctrl{v}.dr/drudder"]
         names.append("ctrl34.dq/delevator")
         names += [f"fig2.{round(crow.airspeed)}.sign" for crow in CONTROL_TABLE]
-        names += ["constraint.inertia", "constraint.J"]
+        names += [
+            "constraint.vertical spread",
+            "constraint.lateral spread",
+            "constraint.longitudinal spread",
+            "constraint.J",
+        ]
         return names
 
     def params_for(self, z: np.ndarray) -> AircraftParams:
@@ -309,13 +356,22 @@ class _Objective:
         )
         try:
             ma = modes(linearize(tr53.x, tr53.u, p))
+            signs = []
             for m in MODE_NAMES:
                 target = TABLE2[m]
                 got = ma[m].eigenvalue
                 s = w.eigenvalues / (0.1 * abs(target))
                 res += [s * (got.real - target.real), s * (got.imag - target.imag)]
+                # the paper's stability, one-sided: right by a fifth of its real part
+                margin = 0.2 * abs(target.real)
+                signs.append(
+                    w.stability
+                    * max(0.0, margin - math.copysign(1.0, target.real) * got.real)
+                    / margin
+                )
+            res += signs
         except (ValueError, KeyError, np.linalg.LinAlgError):
-            res += [1e3] * (2 * len(MODE_NAMES))
+            res += [1e3] * (3 * len(MODE_NAMES))
         # Tables 4-6 and the elevator, from the linearisation at each trim
         elevator = 0.0
         for tr, crow in zip(trims, CONTROL_TABLE, strict=True):
@@ -355,6 +411,11 @@ class _Objective:
         finally:
             self.weights = saved
         return dict(zip(self.names, (float(v) for v in r), strict=True))
+
+
+def score(params: AircraftParams) -> dict[str, float]:
+    """Every calibration residual of ``params`` (unweighted, in tolerance units)."""
+    return _Objective(params, [], Weights(), None).unweighted(np.zeros(0))
 
 
 def calibrate(
@@ -491,8 +552,27 @@ FIXED_FOR_IDENTIFIABILITY: tuple[str, ...] = (
     "mass.ixz",
 )
 
-IDENTIFIABLE_UNKNOWNS: tuple[Unknown, ...] = tuple(
-    u for u in DEFAULT_UNKNOWNS if u.path not in FIXED_FOR_IDENTIFIABILITY
+IDENTIFIABLE_UNKNOWNS: tuple[Unknown, ...] = (
+    *(
+        u
+        for u in DEFAULT_UNKNOWNS
+        if u.path not in (*FIXED_FOR_IDENTIFIABILITY, "mass.izz", "rotor.polar_inertia")
+    ),
+    Unknown(
+        "mass.izz_slack",
+        0.0,
+        80.0,
+        "I_zz below I_xx + I_yy - 30 kg m^2 (a rigid body with the rotor's and the"
+        " fuselage's height)",
+    ),
+    Unknown(
+        "rotor.polar_inertia_slack",
+        0.0,
+        6.0,
+        "J above its blades' N I_beta (equal for blades in the disc plane, tip masses"
+        " included) and a 0.5 kg m^2 hub: up to a 30 kg rotor/wing hub fairing at a 0.45 m"
+        " radius of gyration",
+    ),
 )
 
 
@@ -500,24 +580,27 @@ def full_physics_start(variant: str) -> AircraftParams:
     """Start of the re-identification with every switchable physics option on.
 
     The v0 preset of ``variant`` ("live" or "paper") with the hub-wind flapping, the tail
-    rate terms, the rotor side force and the teeter stop switched on (ground effect stays
-    off: the paper's trims are out of it), and the parameters the v0 fit parked at limits
-    moved to physical values: a rigid-body inertia set with height, J above the blades'
-    and a hub's, the fixed identifiability set at its estimates, kappa_i and the inflow
-    gradient inside their literature ranges.
+    rate terms, the teeter stop and (live only) the rotor side force switched on (ground
+    effect stays off: the paper's trims are out of it), and the parameters the v0 fit
+    parked at limits moved to physical values: a rigid-body inertia set with height, J
+    above the blades' and a hub's, the fixed identifiability set at its estimates,
+    kappa_i and the inflow gradient inside their literature ranges.
     """
-    from ..params import alsr_av, alsr_av_paper
+    from ..params.presets import alsr_av_paper_v0, alsr_av_v0
 
     if variant not in ("live", "paper"):
         raise ValueError(f"variant must be 'live' or 'paper', got {variant!r}")
-    p = alsr_av() if variant == "live" else alsr_av_paper()
+    p = alsr_av_v0() if variant == "live" else alsr_av_paper_v0()
+    # The TPP side force is physics (the live preset has it), but Table 1's lateral cyclic
+    # A1 can only be met without it (it moves A1 by +1.4 to +1.7 deg at every speed), so
+    # the paper's own model cannot have had it: the paper preset leaves it out.
     p = replace(
         p,
         options=replace(
             p.options,
             flapping_axes="hub_wind",
             tail_rate_velocity=True,
-            rotor_side_force=True,
+            rotor_side_force=variant == "live",
             flap_stop=True,
         ),
     )
@@ -531,8 +614,8 @@ def full_physics_start(variant: str) -> AircraftParams:
             "mass.mass": 300.0,
             "rotor.lift_slope": 5.73,
             "tail.hs_area": 0.70,
-            "rotor.polar_inertia": 14.0,
             "rotor.lock_number": 3.0,
+            "rotor.polar_inertia": 8.5,
             "rotor.induced_power_factor": 1.2,
             "options.b1s_inflow_factor": 1.4,
         },

@@ -18,14 +18,10 @@ from ..dynamics import ControlIdx as C
 from ..dynamics import StateIdx as S
 from ..dynamics import diagnostics
 from ..params import AircraftParams, preset
-from ..params.presets import (
-    LIVE_FIT,
-    LIVE_FIT_RESIDUALS,
-    PAPER_FIT,
-    PAPER_FIT_RESIDUALS,
-)
-from .calibrate import fig2_response
+from ..params.presets import LIVE_FIT_V1, PAPER_FIT_V1
+from .calibrate import fig2_response, score
 from .derivatives import component_derivatives, markdown_tables
+from .flapping import flap_lag_linear, lagged_modes
 from .linearize import linearize
 from .modes import MODE_NAMES, MODE_TITLES, ModalAnalysis, modes
 from .paper import (
@@ -54,14 +50,17 @@ _DEG = math.pi / 180.0
 VARIANTS = {"paper": "alsr_av_paper", "live": "alsr_av"}
 _DESCRIPTION = {
     "paper": (
-        "`paper` variant (preset `alsr_av_paper`): Glauert inflow driven by the fixed "
+        "`paper` variant (preset `alsr_av_paper`, v1): Glauert inflow driven by the fixed "
         "hover value v_h^2 = W / (2 rho A) from the weight, most likely what the paper's "
-        "code did (docs/model.md). It reproduces the unstable phugoid."
+        "code did, no rotor side force (Table 1's lateral cyclic rules it out), and the "
+        "other physics options on; re-identified against every published number under "
+        "physical constraints (docs/model.md). It reproduces the unstable phugoid."
     ),
     "live": (
-        "`live` variant (preset `alsr_av`): the physical Glauert inflow from the live "
-        "thrust. Real inflow settles in about 0.05 s, so this is the physics; its "
-        "induced-velocity feedback damps the rotor-speed loop and the phugoid is stable."
+        "`live` variant (preset `alsr_av`, v1, the envs' model): the physical Glauert "
+        "inflow from the live thrust and every physics option, re-identified the same way. "
+        "Real inflow settles in about 0.05 s, so this is the physics; its induced-velocity "
+        "feedback damps the rotor-speed loop and the phugoid is stable."
     ),
 }
 
@@ -205,6 +204,7 @@ def compute(params: AircraftParams) -> dict[str, Any]:
         "validity": validity,
         "power_off_glide": glide,
         "envelope_edges": edges,
+        "flap_lag": _flap_lag(params, tr),
         "component_derivatives_md": markdown_tables(
             [component_derivatives(params, t) for t in trims]
         ),
@@ -223,6 +223,21 @@ def compute(params: AircraftParams) -> dict[str, Any]:
                 "ground_effect",
                 "flap_stop",
             )
+        },
+    }
+
+
+def _flap_lag(params: AircraftParams, tr: Any) -> dict[str, Any]:
+    """Modes at the Table 2 trim, quasi-static against a first-order flap lag."""
+    lag = flap_lag_linear(params, tr.x, tr.u)
+    qs = modes(lag.quasi_static)
+    lagged = lagged_modes(lag)
+    return {
+        "tau": lag.tau,
+        "modes": {
+            n: {"quasi_static": [qs[n].eigenvalue.real, qs[n].eigenvalue.imag],
+                "lagged": [lagged[n].real, lagged[n].imag]}
+            for n in MODE_NAMES
         },
     }
 
@@ -364,6 +379,25 @@ def _markdown(variant: str, data: dict[str, Any], fit: Any, residuals: Any, seco
             f"- {name.replace('_', ' ')}: trims down to {e['airspeed']:.2f} m/s; at "
             f"{e['failed_at']:.2f} m/s {e['limit']}"
         )
+    fl = data["flap_lag"]
+    lines += [
+        "",
+        "## Quasi-static flapping against a first-order flap lag",
+        "",
+        f"The disc tilt is solved algebraically; a teetering disc follows it with the "
+        f"regressing-flap time constant tau = 16 / (gamma Omega) = {fl['tau'] * 1000:.1f} ms. "
+        "With that lag as two extra states (`alsr_gym.analysis.flapping`), at "
+        f"{TABLE2_AIRSPEED:.2f} m/s:",
+        "",
+        "| mode | quasi-static | with the flap lag | omega tau | change of abs |",
+        "|---|---|---|---|---|",
+    ]
+    for name, d in fl["modes"].items():
+        q, g = complex(*d["quasi_static"]), complex(*d["lagged"])
+        lines.append(
+            f"| {MODE_TITLES[name]} | {q.real:+.4f} {q.imag:+.4f}i | {g.real:+.4f} "
+            f"{g.imag:+.4f}i | {abs(q) * fl['tau']:.2f} | {100 * (abs(g) / abs(q) - 1):+.1f} % |"
+        )
     lines += [
         "",
         "## Stability derivatives by component",
@@ -372,18 +406,22 @@ def _markdown(variant: str, data: dict[str, Any], fit: Any, residuals: Any, seco
         "",
         "## Calibrated parameters",
         "",
-        "Fitted by `alsr-gym calibrate` within the bounds of "
-        "`alsr_gym.analysis.calibrate.DEFAULT_UNKNOWNS`; residuals in units of the paper "
-        "tolerance (0.5 deg, 3 % T_prop, 10 % |lambda|).",
+        f"Fitted by `alsr-gym calibrate --variant {variant} --physics full` "
+        "(`alsr_gym.analysis.calibrate.IDENTIFIABLE_UNKNOWNS`, their bounds and the "
+        "physical constraints); uncertainties, singular values and bounds reached in "
+        f"`results/calibration/{variant}.txt`.",
         "",
         "| parameter | value |",
         "|---|---|",
     ]
     lines += [f"| {k} | {v:.6g} |" for k, v in fit.items()]
-    worst = max(residuals.items(), key=lambda kv: abs(kv[1]))
+    outside = {k: v for k, v in residuals.items() if abs(v) > 1.0}
     lines += [
         "",
-        f"Largest fit residual: {worst[0]} = {worst[1]:+.3f} tolerance units.",
+        "Residuals outside the paper's tolerance (tolerance units: 0.5 deg, 3 % T_prop, "
+        "10 % |lambda|, 10 % control power, 15 % elevator, Fig. 2 sign margin 0.02 rad/s): "
+        + (", ".join(f"{k} {v:+.2f}" for k, v in outside.items()) or "none")
+        + f" (of {len(residuals)}).",
         "",
         "## Figures",
         "",
@@ -588,9 +626,8 @@ def write_report(out_dir: str | Path, variant: str = "paper", figures: bool = Tr
     data = compute(params)
     if figures:
         _figures(params, data, out)
-    fit, residuals = (
-        (PAPER_FIT, PAPER_FIT_RESIDUALS) if variant == "paper" else (LIVE_FIT, LIVE_FIT_RESIDUALS)
-    )
+    fit = PAPER_FIT_V1 if variant == "paper" else LIVE_FIT_V1
+    residuals = score(params)
     seconds = time.perf_counter() - t0
     (out / "report.md").write_text(_markdown(variant, data, fit, residuals, seconds))
     payload = {

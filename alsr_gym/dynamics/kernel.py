@@ -471,6 +471,27 @@ def evaluate_core(
     diag[D.MZ] = mz
 
 
+VALIDITY = (D.MU, D.CT_SIGMA, D.STALLED_FRACTION, D.REVERSE_FRACTION, D.ALPHA_MAX)
+"""The diagnostics that say where the attached-flow rotor is valid, in ``validity_one`` order."""
+_VALIDITY_IDX = np.array([int(d) for d in VALIDITY], dtype=np.int64)
+
+
+@nb.njit(cache=True)
+def validity_one(
+    x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, work: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """The :data:`VALIDITY` diagnostics of one aircraft into ``out`` (5,).
+
+    ``work`` is scratch of at least 13 + N_DIAG floats.
+    """
+    xdot = work[:13]
+    diag = work[13 : 13 + N_DIAG]
+    evaluate_core(x, u, wind, pv, xdot, diag, True)
+    for k in range(_VALIDITY_IDX.size):
+        out[k] = diag[_VALIDITY_IDX[k]]
+
+
 @nb.njit(cache=True)
 def outputs_one(
     x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, y: np.ndarray

@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 
 import numba as nb
+import numpy as np
 
 _NEWTON_TOL = 1e-13
 _NEWTON_MAX_ITER = 60
@@ -226,6 +227,13 @@ def rotor_closed_form(
     return ct_s, ch_s, cq_s, cy_s, a1s, b1s, nu, lam, it, converged
 
 
+# the validity grid: equal-area annuli and uniform azimuths, their trigonometry tabulated
+_GRID_R = np.sqrt((np.arange(12) + 0.5) / 12)
+_GRID_PSI = 2.0 * np.pi * (np.arange(24) + 0.5) / 24
+_GRID_SIN = np.sin(_GRID_PSI)
+_GRID_COS = np.cos(_GRID_PSI)
+
+
 @nb.njit(cache=True)
 def blade_flow_state(
     mu: float,
@@ -238,7 +246,7 @@ def blade_flow_state(
 ) -> tuple[float, float, float]:
     """Where the closed form's attached-flow assumption fails on the disc.
 
-    Blade-section angle of attack alpha = theta + atan2(U_P, U_T) in the TPP (the
+    Blade-section angle of attack alpha = theta + atan(U_P / U_T) in the TPP (the
     symbols of :func:`rotor_closed_form`) on a 12 x 24 grid of equal-area annuli and
     azimuths. Near the edge of the reverse-flow circle alpha is always large but the
     section carries no load, so the stalled share is weighted by the section's dynamic
@@ -247,22 +255,21 @@ def blade_flow_state(
     mu^2 / 4 exactly for mu <= 1, to the grid's resolution; largest |alpha| on the outer
     half of the span, r >= 0.5, rad).
     """
-    n_r, n_psi = 12, 24
     stalled = 0.0
     loaded = 0.0
     reverse = 0
     worst = 0.0
-    for i in range(n_r):
-        r = math.sqrt((i + 0.5) / n_r)  # equal-area annuli
-        for j in range(n_psi):
-            psi = 2.0 * math.pi * (j + 0.5) / n_psi
-            sp, cp = math.sin(psi), math.cos(psi)
+    n_r, n_psi = _GRID_R.size, _GRID_PSI.size
+    for j in range(n_psi):
+        sp, cp = _GRID_SIN[j], _GRID_COS[j]
+        pitch = theta0 - th1c * cp - th1s * sp
+        for i in range(n_r):
+            r = _GRID_R[i]
             u_t = r + mu * sp
             if u_t <= 0.0:
                 reverse += 1
                 continue
-            u_p = lam - g * r * cp
-            alpha = abs(theta0 - th1c * cp - th1s * sp + math.atan2(u_p, u_t))
+            alpha = abs(pitch + math.atan((lam - g * r * cp) / u_t))
             q = u_t * u_t
             loaded += q
             if alpha > alpha_stall:

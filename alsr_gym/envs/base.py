@@ -7,9 +7,13 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from ..dynamics import CONTROL_NAMES
+from ..dynamics import CONTROL_NAMES, N_DIAG
+from ..dynamics.kernel import VALIDITY, validity_one
 from .batch import AutogyroBatch, make_options
-from .core import N_OBS, OBS_CLIP, REASON_TEXT, Reason
+from .core import N_OBS, OBS_CLIP, REASON_TEXT, E, Reason
+
+# info["rotor"]: the validity state of the attached-flow closed-form rotor
+VALIDITY_KEYS = tuple(d.name.lower() for d in VALIDITY)
 
 OBSERVATION_DOC = """
     Observation Space
@@ -96,9 +100,23 @@ class AutogyroEnv(gym.Env[np.ndarray, np.ndarray]):
             self.render()
         return b.obs[0].copy(), reward, terminated, False, info
 
+    def _rotor_validity(self) -> dict[str, float]:
+        """Where the attached-flow rotor holds at the current state (steady wind only)."""
+        b = self._batch
+        if not hasattr(self, "_vwork"):
+            self._vwork = np.empty(13 + N_DIAG)
+            self._vout = np.empty(len(VALIDITY))
+        validity_one(b.x[0], b.act[0], b.ep[0, E.WIND_N : E.WIND_N + 3], b.pv[0],
+                     self._vwork, self._vout)
+        return dict(zip(VALIDITY_KEYS, self._vout.tolist(), strict=True))
+
     def _info(self, stepped: bool) -> dict[str, Any]:
         b = self._batch
-        info: dict[str, Any] = {"state": b.x[0].copy(), "turbulence": b.levels[0]}
+        info: dict[str, Any] = {
+            "state": b.x[0].copy(),
+            "turbulence": b.levels[0],
+            "rotor": self._rotor_validity(),
+        }
         if stepped:
             info["reward_terms"] = b.term_dict(0)
             info["reason"] = REASON_TEXT[Reason(int(b.reason[0]))]
@@ -136,12 +154,13 @@ _COMMON_ARGS = (
     Arguments
     ---------
     ``gym.make(id, **options)``; every option is validated and an unknown one is an error:
-    ``preset`` ("alsr_av" physical inflow, "alsr_av_paper"), ``control_rate`` (Hz, 50),
+    ``preset`` ("alsr_av" physical, "alsr_av_paper"; v0: "alsr_av_v0"), ``control_rate`` (Hz, 50),
     ``substeps`` (RK4 steps per control step, 1), ``action_mode`` ("delta" about trim or
     "absolute"), ``controls`` (subset of control names), ``actuators`` (True),
     ``sensor_noise`` (scale, 1.0), ``turbulence`` ("none", "light", "moderate", "severe",
     "random"), ``wind`` (NED m/s), ``gusts`` (True), ``randomize`` (parameters per episode),
-    ``render_mode``. ``reset(seed=..., options=...)`` accepts ``state`` (13 states),
+    ``ground_effect`` (True; rotor ground effect near the ground), ``render_mode``.
+    ``reset(seed=..., options=...)`` accepts ``state`` (13 states),
     ``trim_speed`` (m/s) and ``deviation`` (13), ``turbulence``, ``disturbance_seed``,
     ``gust`` (bool) and ``wind``.
 
@@ -159,14 +178,19 @@ _COMMON_ARGS = (
     + """
     Version History
     ---------------
-    * v0: first release.
+    * v1: the re-identified physical preset (every published number, physical
+      constraints: hub-wind flapping, tail rate terms, rotor side force, teeter stop) and
+      rotor ground effect; a state outside the model's validity ends the episode as
+      "diverged".
+    * v0: first release (preset ``alsr_av_v0``, no ground effect); kept so that its
+      published results stay reproducible.
 """
 )
 
 
 class StabilizeEnv(AutogyroEnv):
     __doc__ = (
-        """ALSR/Stabilize-v0: hold a trim point in turbulence (the SAS task).
+        """ALSR/Stabilize-v1: hold a trim point in turbulence (the SAS task).
 
     Description
     -----------
@@ -203,7 +227,7 @@ class StabilizeEnv(AutogyroEnv):
 
 class RecoveryEnv(AutogyroEnv):
     __doc__ = (
-        """ALSR/Recovery-v0: recover from an upset to steady autorotative flight.
+        """ALSR/Recovery-v1: recover from an upset to steady autorotative flight.
 
     Description
     -----------
@@ -238,7 +262,7 @@ class RecoveryEnv(AutogyroEnv):
 
 class LandingEnv(AutogyroEnv):
     __doc__ = (
-        """ALSR/Landing-v0: an autorotative approach and touchdown at a mark.
+        """ALSR/Landing-v1: an autorotative approach and touchdown at a mark.
 
     Description
     -----------

@@ -108,7 +108,12 @@ class EnvOptions:
     gusts : bool
         One discrete 1-cosine gust per episode (Stabilize and Recovery).
     randomize : bool
-        Randomise mass (+-5 %), c.g. (+-3 cm), inertias and rotor inertia (+-10 %) per episode.
+        Randomise mass (+-5 %), c.g. (+-3 cm), the mass spreads behind the inertias
+        (sum m x^2, sum m y^2, sum m z^2) and rotor inertia (+-10 %) per episode.
+    ground_effect : bool
+        Simulate with the rotor's ground effect (Cheeseman-Bennett; ground plane z_e = 0).
+        Trims, the task samplers and the references stay out of ground effect, as flown at
+        altitude. Off in the v0 ids.
     """
 
     task: str = "Stabilize"
@@ -123,6 +128,7 @@ class EnvOptions:
     wind: tuple[float, float, float] = (0.0, 0.0, 0.0)
     gusts: bool = True
     randomize: bool = False
+    ground_effect: bool = True
     render_mode: str | None = None
     max_episode_steps: int | None = field(default=None, compare=False)
 
@@ -155,7 +161,7 @@ class EnvOptions:
                 raise ValueError(
                     f"controls must be distinct names from {CONTROL_NAMES}, got {self.controls!r}"
                 )
-        for name in ("actuators", "gusts", "randomize"):
+        for name in ("actuators", "gusts", "randomize", "ground_effect"):
             check_flag(name, getattr(self, name))
         _real("sensor_noise", self.sensor_noise)
         if not (math.isfinite(self.sensor_noise) and 0.0 <= self.sensor_noise <= 10.0):
@@ -327,12 +333,20 @@ def _randomized(params: AircraftParams, rng: np.random.Generator) -> AircraftPar
     m, r, t, pr = params.mass, params.rotor, params.tail, params.propulsion
     k = rng.uniform(0.9, 1.1, 4)
     dx, dz = rng.uniform(-0.03, 0.03, 2)
+    # the inertias through the body's spreads sum m x^2, sum m y^2, sum m z^2 (each
+    # +-10 %), so that every draw is a rigid body (I_xx = S_y + S_z, ...) even for a
+    # preset near the triangle inequality
+    sx, sy, sz = (
+        0.5 * (m.iyy + m.izz - m.ixx) * k[0],
+        0.5 * (m.ixx + m.izz - m.iyy) * k[1],
+        0.5 * (m.ixx + m.iyy - m.izz) * k[2],
+    )
     mass = replace(
         m,
         mass=m.mass * rng.uniform(0.95, 1.05),
-        ixx=m.ixx * k[0],
-        iyy=m.iyy * k[1],
-        izz=m.izz * k[2],
+        ixx=sy + sz,
+        iyy=sx + sz,
+        izz=sx + sy,
     )
     # moving the c.g. by (dx, dz) moves every component by (-dx, -dz) in body axes
     rotor = replace(r, polar_inertia=r.polar_inertia * k[3], hub_x=r.hub_x - dx, hub_z=r.hub_z - dz)
@@ -352,6 +366,12 @@ class AutogyroBatch:
         self.opts = opts
         self.n = num_envs
         self.params = preset(opts.preset)
+        # what the kernel flies; trims and samplers use self.params (out of ground effect)
+        self.sim_params = (
+            replace(self.params, options=replace(self.params.options, ground_effect=True))
+            if opts.ground_effect
+            else self.params
+        )
         self.cfg = _cfg_vector(opts, self.params)
         self.spec = opts.spec
         self.max_steps = opts.max_episode_steps
@@ -361,7 +381,7 @@ class AutogyroBatch:
         self.ep = np.zeros((n, E.SIZE))
         self.mem = np.zeros((n, M.SIZE))
         self.keys = np.zeros(n, dtype=np.uint64)
-        self.pv = np.tile(self.params.packed, (n, 1))
+        self.pv = np.tile(self.sim_params.packed, (n, 1))
         self.obs = np.zeros((n, N_OBS))
         self.scratch = np.zeros((n, core.SCRATCH))
         self.reward = np.zeros(n)
@@ -391,7 +411,7 @@ class AutogyroBatch:
             raise ValueError(f"unknown reset option(s) {unknown}; valid: {sorted(_RESET_KEYS)}")
         rng = self.rngs[i]
         spec = self.spec
-        params = _randomized(self.params, rng) if self.opts.randomize else self.params
+        params = _randomized(self.sim_params, rng) if self.opts.randomize else self.sim_params
         self.pv[i] = params.packed
         x0, u_trim, speed = sample_initial(spec, self.params, rng)
         omega_nom = self.params.rotor.nominal_speed

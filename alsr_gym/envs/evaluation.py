@@ -43,7 +43,7 @@ def initial_states(task: str, turbulence: str, n: int = 100, **env_kwargs: Any) 
     """The initial states (n, 13) of an evaluation set, for inspection and checksums."""
     import gymnasium as gym
 
-    env = gym.make(f"ALSR/{task}-v0", **env_kwargs)
+    env = gym.make(f"ALSR/{task}-v1", **env_kwargs)
     out = np.empty((n, 13))
     for k, (seed, opts) in enumerate(evaluation_set(task, turbulence, n)):
         _, info = env.reset(seed=seed, options=opts)

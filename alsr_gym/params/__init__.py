@@ -10,7 +10,17 @@ from .components import (
     TailParams,
 )
 from .layout import N_PARAMS, P, pack
-from .presets import PRESETS, SOURCES, Source, alsr_av, alsr_av_paper, alsr_av_section5, preset
+from .presets import (
+    PRESETS,
+    SOURCES,
+    Source,
+    alsr_av,
+    alsr_av_paper,
+    alsr_av_paper_v0,
+    alsr_av_section5,
+    alsr_av_v0,
+    preset,
+)
 
 __all__ = [
     "N_PARAMS",
@@ -27,7 +37,9 @@ __all__ = [
     "TailParams",
     "alsr_av",
     "alsr_av_paper",
+    "alsr_av_paper_v0",
     "alsr_av_section5",
+    "alsr_av_v0",
     "pack",
     "preset",
 ]

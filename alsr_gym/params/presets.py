@@ -8,11 +8,12 @@ describes the back-fitted starting estimate. Every number below says where it ca
 - ``estimate``: a back-fit or engineering estimate, with the reason;
 - ``calibrated``: fitted by :func:`alsr_gym.analysis.calibrate` to the paper's tables.
 
-Two presets, one per inflow model (docs/model.md):
+Two presets, one per inflow model (docs/model.md), each in two versions:
 
-- :func:`alsr_av` with the physical live Glauert inflow;
-- :func:`alsr_av_paper` with the fixed hover-value inflow that reproduces the paper's
-  unstable phugoid.
+- :func:`alsr_av` (v1, the ALSR/*-v1 envs) with the physical live Glauert inflow and every
+  physics option, :func:`alsr_av_v0` the v0 fit (ALSR/*-v0);
+- :func:`alsr_av_paper` (v1) with the fixed hover-value inflow and the options the paper's
+  model can have had, :func:`alsr_av_paper_v0` the v0 fit to Tables 1-2.
 """
 
 from __future__ import annotations
@@ -198,14 +199,93 @@ LIVE_FIT_RESIDUALS = MappingProxyType(
 )
 
 
+# v1: the model with every physics option (hub-wind flapping, tail rate terms, teeter
+# stop; the TPP side force in the physical preset only) re-identified against every
+# published number (Tables 1, 2, 4-6, the 34 m/s elevator, Fig. 2) under physical
+# constraints, by ``alsr-gym calibrate --variant live|paper --physics full``
+# (alsr_gym.analysis.calibrate.IDENTIFIABLE_UNKNOWNS, full_physics_start); the full
+# report with uncertainties is results/calibration/. Fixed for identifiability: mass
+# 300 kg, blade lift slope 5.73 /rad, stabiliser area 0.70 m^2, I_xz = 0. I_zz and J are
+# the fitted slacks resolved (I_zz = I_xx + I_yy - 30 - slack, J = N I_beta + 0.5 + slack).
+LIVE_FIT_V1 = MappingProxyType(
+    {
+        "rotor.induced_power_factor": 1.29999,
+        "rotor.cd0": 0.0230142,
+        "rotor.cd2": 0.230462,
+        "rotor.lock_number": 4.00308,
+        "rotor.polar_inertia": 11.8034,
+        "rotor.hub_x": -0.106049,
+        "rotor.hub_z": -0.584788,
+        "airframe.drag_area": 0.10123,
+        "tail.hs_incidence": -0.0319928,
+        "tail.elevon_effectiveness": 0.249797,
+        "tail.vs_area": 1.0093,
+        "tail.vs_z": -0.225579,
+        "propulsion.thrust_z": -0.00627476,
+        "mass.izz": 106.319,
+        "mass.iyy": 116.052,
+        "mass.ixx": 21.5364,
+        "mass.ixz": 0.0,
+        "mass.mass": 300.0,
+        "rotor.lift_slope": 5.73,
+        "tail.hs_area": 0.70,
+        "options.b1s_inflow_factor": 1.6,
+    }
+)
+PAPER_FIT_V1 = MappingProxyType(
+    {
+        "rotor.induced_power_factor": 1.3,
+        "rotor.cd0": 0.0101696,
+        "rotor.cd2": 1.26702,
+        "rotor.lock_number": 3.50388,
+        "rotor.polar_inertia": 12.559,
+        "rotor.hub_x": -0.161667,
+        "rotor.hub_z": -0.654893,
+        "airframe.drag_area": 0.0787088,
+        "tail.hs_incidence": -0.044989,
+        "tail.elevon_effectiveness": 0.244004,
+        "tail.vs_area": 0.968638,
+        "tail.vs_z": -0.305165,
+        "propulsion.thrust_z": 0.0736808,
+        "mass.izz": 102.056,
+        "mass.iyy": 113.66,
+        "mass.ixx": 24.1633,
+        "mass.ixz": 0.0,
+        "mass.mass": 300.0,
+        "rotor.lift_slope": 5.73,
+        "tail.hs_area": 0.70,
+        "options.b1s_inflow_factor": 1.5539,
+    }
+)
+
+
 def _set(params: AircraftParams, path: str, value: float) -> AircraftParams:
     head, name = path.split(".")
     return replace(params, **{head: replace(getattr(params, head), **{name: value})})
 
 
-def _fitted(inflow: InflowModel, fit: Mapping[str, float]) -> AircraftParams:
+def _fitted(
+    inflow: InflowModel, fit: Mapping[str, float], full_physics: bool = False
+) -> AircraftParams:
     p = _base()
-    p = replace(p, options=replace(p.options, inflow=inflow, profile_drag="collective"))
+    options = replace(p.options, inflow=inflow, profile_drag="collective")
+    if full_physics:
+        options = replace(
+            options,
+            flapping_axes="hub_wind",
+            tail_rate_velocity=True,
+            rotor_side_force=inflow == "live",
+            flap_stop=True,
+        )
+    p = replace(p, options=options)
+    if "mass.izz" in fit:
+        # the inertias in one step (each intermediate set must be a rigid body too)
+        p = replace(
+            p,
+            mass=replace(
+                p.mass, ixx=fit["mass.ixx"], iyy=fit["mass.iyy"], izz=fit["mass.izz"]
+            ),
+        )
     for path, value in fit.items():
         p = _set(p, path, value)
     return p
@@ -255,12 +335,31 @@ def alsr_av_section5() -> AircraftParams:
 
 
 def alsr_av() -> AircraftParams:
-    """The ALSR AV with the physical live Glauert inflow, calibrated (:data:`LIVE_FIT`)."""
-    return _fitted("live", LIVE_FIT)
+    """The ALSR AV, physical (v1): live Glauert inflow and every physics option.
+
+    Re-identified under physical constraints (:data:`LIVE_FIT_V1`); where it misses the
+    paper (Table 1's A1 with the rotor side force, the phugoid frequency, the rotor-speed
+    root) is listed in results/calibration/live.txt and docs/model.md.
+    """
+    return _fitted("live", LIVE_FIT_V1, full_physics=True)
 
 
 def alsr_av_paper() -> AircraftParams:
-    """The ALSR AV with the paper's hover-value inflow, calibrated (:data:`PAPER_FIT`).
+    """The ALSR AV as the paper's model (v1): hover-value inflow, no rotor side force.
+
+    Re-identified under physical constraints (:data:`PAPER_FIT_V1`); residuals in
+    results/calibration/paper.txt.
+    """
+    return _fitted("paper", PAPER_FIT_V1, full_physics=True)
+
+
+def alsr_av_v0() -> AircraftParams:
+    """The v0 physical preset (ALSR/*-v0 envs): live inflow, fitted to Tables 1-2 only."""
+    return _fitted("live", LIVE_FIT)
+
+
+def alsr_av_paper_v0() -> AircraftParams:
+    """The v0 paper preset: hover-value inflow, fitted to Tables 1-2 only.
 
     Reproduces Tables 1 and 2 within their tolerances (:data:`PAPER_FIT_RESIDUALS`).
     """
@@ -271,6 +370,8 @@ PRESETS = MappingProxyType(
     {
         "alsr_av": alsr_av,
         "alsr_av_paper": alsr_av_paper,
+        "alsr_av_v0": alsr_av_v0,
+        "alsr_av_paper_v0": alsr_av_paper_v0,
         "alsr_av_section5": alsr_av_section5,
     }
 )

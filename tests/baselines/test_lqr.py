@@ -60,3 +60,21 @@ def test_lqr_stabilizes_a_few_fixed_cases(estimator: str) -> None:
 def test_lqr_recovers_a_few_upsets() -> None:
     res = evaluate(LQRController("Recovery", "ekf"), "Recovery", "light", 4)
     assert summarize(res).success == 1.0
+
+
+def test_lqr_closed_loop_with_the_flap_lag() -> None:
+    """The designed gains on the plant whose disc lags by 16/(gamma Omega): still stable,
+    and with a vanishing lag the closed loop is the designed one (plus two fast roots)."""
+    from alsr_gym.params import alsr_av
+    from baselines.lqr import closed_loop_with_flap_lag, design
+
+    p = alsr_av()
+    for speed in (34.0, 53.0, 75.0):
+        d = design(p, "Recovery", speed)
+        designed = np.sort_complex(np.linalg.eigvals(d.closed_loop_discrete()))
+        lagged = closed_loop_with_flap_lag(d, p)
+        assert np.max(np.abs(lagged)) <= 1.0 + 1e-9
+        tiny = np.sort_complex(closed_loop_with_flap_lag(d, p, tau=1e-6))
+        slow = tiny[np.abs(tiny) > 1e-3]  # the two flap roots are ~exp(-dt / tau) = 0
+        # measured within 5e-6 (the lag of 1e-6 s and the tilt Jacobian's differences)
+        np.testing.assert_allclose(np.sort_complex(slow), designed, atol=2e-5)

@@ -53,7 +53,7 @@ def breakdown(n: int = 4096) -> None:
     from alsr_gym.envs import core
 
     def run(**kw):  # type: ignore[no-untyped-def]
-        env = gym.make_vec("ALSR/Stabilize-v0", num_envs=n, **kw)
+        env = gym.make_vec("ALSR/Stabilize-v1", num_envs=n, **kw)
         env.reset(seed=0)
         b = env.batch
         a = np.zeros((n, 7))

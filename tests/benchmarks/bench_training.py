@@ -59,7 +59,7 @@ def main() -> None:
     n = args.n_envs
 
     def dummy() -> VecMonitor:
-        return VecMonitor(DummyVecEnv([lambda: gym.make("ALSR/Stabilize-v0") for _ in range(n)]))
+        return VecMonitor(DummyVecEnv([lambda: gym.make("ALSR/Stabilize-v1") for _ in range(n)]))
 
     print(f"PPO (Stabilize config, {n} envs, torch 1 thread), env-steps/s:")
     batched = AutogyroSB3VecEnv("Stabilize", n)

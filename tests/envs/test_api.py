@@ -34,7 +34,7 @@ def test_sb3_check_env(env_id: str) -> None:
 def test_make_from_another_project(tmp_path) -> None:  # type: ignore[no-untyped-def]
     code = (
         "import gymnasium as gym\n"
-        "env = gym.make('alsr_gym:ALSR/Recovery-v0')\n"
+        "env = gym.make('alsr_gym:ALSR/Recovery-v1')\n"
         "obs, info = env.reset(seed=0)\n"
         "print(obs.shape, env.spec.max_episode_steps)\n"
     )
@@ -53,14 +53,14 @@ def test_make_from_another_project(tmp_path) -> None:  # type: ignore[no-untyped
 
 def test_unknown_and_invalid_options_are_errors() -> None:
     with pytest.raises(TypeError, match="unknown option"):
-        gym.make("ALSR/Stabilize-v0", turbulance="light")
+        gym.make("ALSR/Stabilize-v1", turbulance="light")
     with pytest.raises(ValueError, match="turbulence"):
-        gym.make("ALSR/Stabilize-v0", turbulence="stormy")
+        gym.make("ALSR/Stabilize-v1", turbulence="stormy")
     with pytest.raises(ValueError, match="controls"):
-        gym.make("ALSR/Stabilize-v0", controls=["B1", "flaps"])
+        gym.make("ALSR/Stabilize-v1", controls=["B1", "flaps"])
     with pytest.raises(ValueError, match="control_rate"):
-        gym.make("ALSR/Stabilize-v0", control_rate=0.0)
-    env = gym.make("ALSR/Stabilize-v0")
+        gym.make("ALSR/Stabilize-v1", control_rate=0.0)
+    env = gym.make("ALSR/Stabilize-v1")
     with pytest.raises(ValueError, match="unknown reset option"):
         env.reset(seed=0, options={"trim_sped": 50.0})
     with pytest.raises(ValueError, match="trim_speed"):
@@ -71,7 +71,7 @@ def test_unknown_and_invalid_options_are_errors() -> None:
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf])
 def test_non_finite_or_misshapen_actions_raise(bad: float) -> None:
-    env = gym.make("ALSR/Recovery-v0")
+    env = gym.make("ALSR/Recovery-v1")
     env.reset(seed=0)
     a = np.zeros(7, dtype=np.float32)
     a[2] = bad
@@ -82,7 +82,7 @@ def test_non_finite_or_misshapen_actions_raise(bad: float) -> None:
 
 
 def test_control_subset_holds_the_rest_at_trim() -> None:
-    env = gym.make("ALSR/Stabilize-v0", controls=["theta_0", "B1"], sensor_noise=0.0)
+    env = gym.make("ALSR/Stabilize-v1", controls=["theta_0", "B1"], sensor_noise=0.0)
     assert env.action_space.shape == (2,)
     env.reset(seed=3)
     u_trim = env.unwrapped.batch.act[0].copy()
@@ -129,7 +129,7 @@ def test_reward_is_the_sum_of_its_terms(env_id: str) -> None:
 
 
 def test_terminated_carries_reason_and_metrics() -> None:
-    env = gym.make("ALSR/Landing-v0", sensor_noise=0.0, turbulence="none")
+    env = gym.make("ALSR/Landing-v1", sensor_noise=0.0, turbulence="none")
     env.reset(seed=0)
     for _ in range(3000):
         _, _, te, tr, info = env.step(np.zeros(7, dtype=np.float32))
@@ -142,7 +142,7 @@ def test_terminated_carries_reason_and_metrics() -> None:
 
 
 def test_explicit_initial_state_and_info_state() -> None:
-    env = gym.make("ALSR/Recovery-v0", sensor_noise=0.0)
+    env = gym.make("ALSR/Recovery-v1", sensor_noise=0.0)
     x = np.zeros(13)
     x[S.U], x[S.W], x[S.PHI], x[S.ZE], x[S.OMEGA] = 50.0, 2.0, 1.0, -400.0, 80.0
     _, info = env.reset(seed=0, options={"state": x})
@@ -167,7 +167,7 @@ def test_random_actions_never_give_non_finite_observations() -> None:
 
 
 def test_rgb_render() -> None:
-    env = gym.make("ALSR/Landing-v0", render_mode="rgb_array")
+    env = gym.make("ALSR/Landing-v1", render_mode="rgb_array")
     env.reset(seed=0)
     for _ in range(20):
         env.step(np.zeros(7, dtype=np.float32))
@@ -181,7 +181,7 @@ def test_record_video(tmp_path) -> None:  # type: ignore[no-untyped-def]
     from gymnasium.wrappers import RecordVideo
 
     env = RecordVideo(
-        gym.make("ALSR/Stabilize-v0", render_mode="rgb_array"),
+        gym.make("ALSR/Stabilize-v1", render_mode="rgb_array"),
         str(tmp_path),
         episode_trigger=lambda e: True,
         disable_logger=True,

@@ -26,7 +26,7 @@ def _upset() -> np.ndarray:
 
 
 def _run(substeps: int, steps: int = 500) -> np.ndarray:
-    env = gym.make("ALSR/Recovery-v0", substeps=substeps, **QUIET)
+    env = gym.make("ALSR/Recovery-v1", substeps=substeps, **QUIET)
     env.reset(seed=0, options={"state": _upset()})
     traj = []
     for _ in range(steps):
@@ -56,7 +56,7 @@ def test_default_step_matches_ten_times_finer() -> None:
 def test_trim_is_held_for_ten_seconds() -> None:
     params = alsr_av()
     x0, _ = trim_point(params, 53.0)
-    env = gym.make("ALSR/Stabilize-v0", **QUIET)
+    env = gym.make("ALSR/Stabilize-v1", **QUIET)
     env.reset(seed=0, options={"trim_speed": 53.0})
     for _ in range(500):
         _, _, te, _, info = env.step(np.zeros(7, dtype=np.float32))
@@ -92,7 +92,7 @@ def test_perturbation_grows_or_decays_at_the_modal_rate(mode: str, t_end: float)
     k = int(np.argmin(np.abs(lam - ma[mode].eigenvalue)))
     left = np.linalg.inv(right)[k]
     dx0 = mode_initial_condition(ma, mode, 0.2)
-    env = gym.make("ALSR/Stabilize-v0", **QUIET)
+    env = gym.make("ALSR/Stabilize-v1", **QUIET)
     # trim_speed + deviation keeps the trim controls of 53 m/s exactly
     env.reset(seed=0, options={"trim_speed": 53.0, "deviation": dx0})
     z0 = left @ dx0[dyn]

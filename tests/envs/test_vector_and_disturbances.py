@@ -19,7 +19,7 @@ def _actions(steps: int) -> np.ndarray:
     return np.random.default_rng(11).uniform(-1, 1, (steps, N, 7)).astype(np.float32)
 
 
-@pytest.mark.parametrize("env_id", ["ALSR/Landing-v0", "ALSR/Recovery-v0"])
+@pytest.mark.parametrize("env_id", ["ALSR/Landing-v1", "ALSR/Recovery-v1"])
 def test_vector_env_equals_single_envs(env_id: str) -> None:
     """Gymnasium NEXT_STEP autoreset, across terminations and time limits."""
     kw = {"turbulence": "moderate", "max_episode_steps": 60}
@@ -52,7 +52,7 @@ def test_sb3_vecenv_equals_single_envs() -> None:
     from alsr_gym.envs.sb3 import AutogyroSB3VecEnv
 
     venv = AutogyroSB3VecEnv("Landing", N, seed=50, max_episode_steps=60)
-    singles = [gym.make("ALSR/Landing-v0", max_episode_steps=60) for _ in range(N)]
+    singles = [gym.make("ALSR/Landing-v1", max_episode_steps=60) for _ in range(N)]
     vobs = venv.reset()
     sobs = [env.reset(seed=50 + i)[0] for i, env in enumerate(singles)]
     np.testing.assert_allclose(vobs, np.array(sobs, dtype=np.float32))

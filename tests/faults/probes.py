@@ -214,7 +214,7 @@ def resume_api(fx: Fixtures, folder: Path, task: str = "Stabilize") -> None:
 
 
 def env(task: str = "Stabilize", **kw: Any) -> Any:
-    return gym.make(f"ALSR/{task}-v0", **kw)
+    return gym.make(f"ALSR/{task}-v1", **kw)
 
 
 def reset(options: dict[str, Any] | None = None, task: str = "Stabilize", seed: Any = 0,
@@ -231,7 +231,7 @@ def state(**changes: float) -> np.ndarray:
 
 
 def vec(n: Any = 3, **kw: Any) -> Any:
-    return gym.make_vec("ALSR/Stabilize-v0", num_envs=n, **kw)
+    return gym.make_vec("ALSR/Stabilize-v1", num_envs=n, **kw)
 
 
 def sb3(n: Any = 3, **kw: Any) -> Any:

@@ -110,7 +110,7 @@ def test_residual_env_method_reset_restarts_its_base_controller() -> None:
 def test_a_blown_up_state_ends_as_diverged(task: str) -> None:
     """A finite but absurd state after a step (what a too-large RK4 step produced, e.g.
     u = -68 km/s) is "diverged", never a rotor-speed loss, a recovery or a touchdown."""
-    env = gym.make(f"ALSR/{task}-v0", turbulence="none", sensor_noise=0.0)
+    env = gym.make(f"ALSR/{task}-v1", turbulence="none", sensor_noise=0.0)
     env.reset(seed=0)
     b = env.unwrapped.batch  # type: ignore[attr-defined]
     b.x[0, S.U], b.x[0, S.W] = -68_000.0, 3_000.0
@@ -123,9 +123,9 @@ def test_a_blown_up_state_ends_as_diverged(task: str) -> None:
 
 def test_a_too_large_step_is_refused_and_the_limit_flies() -> None:
     with pytest.raises(ValueError, match="RK4 steps of 0.333 s"):
-        gym.make("ALSR/Recovery-v0", control_rate=3)
+        gym.make("ALSR/Recovery-v1", control_rate=3)
     # at the limit (20 Hz, one RK4 step) a zero-action episode ends for a physical reason
-    env = gym.make("ALSR/Recovery-v0", control_rate=20, turbulence="none")
+    env = gym.make("ALSR/Recovery-v1", control_rate=20, turbulence="none")
     env.reset(seed=0)
     while True:
         _, _, te, tr, info = env.step(np.zeros(7, np.float32))

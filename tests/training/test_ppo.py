@@ -56,10 +56,16 @@ def _published() -> list[tuple[str, dict]]:  # type: ignore[type-arg]
 @pytest.mark.training
 @pytest.mark.parametrize(("name", "entry"), _published())
 def test_shipped_checkpoint_reproduces_its_metrics(name: str, entry: dict) -> None:  # type: ignore[type-arg]
-    """Deterministic evaluation of the shipped model on the published cases: the success
-    count within one case and the mean return within 2 %."""
-    pol = PPOPolicy.load(CHECKPOINTS / name)
-    s = summarize(evaluate(pol, entry["task"], entry["turbulence"], entry["cases"]))
+    """Deterministic evaluation of the shipped model on the published cases, on the env
+    version it was trained on: the success count within one case and the mean return
+    within 2 %."""
+    from alsr_gym import ENV_PRESETS
+
+    version = entry["env_version"]
+    pol = PPOPolicy.load(CHECKPOINTS / name, base_preset=ENV_PRESETS[version])
+    s = summarize(
+        evaluate(pol, entry["task"], entry["turbulence"], entry["cases"], version=version)
+    )
     assert abs(s.success * s.n - entry["success"] * entry["cases"]) <= 1
     assert s.metrics["return"][0] == pytest.approx(entry["return"], rel=0.02, abs=1.0)
     assert np.isfinite(s.metrics["return"][1])
