@@ -334,10 +334,14 @@ def _note(text: str, signs: Mapping[str, int] | None = None) -> SignNote:
     return SignNote(text=text, signs=MappingProxyType(dict(signs or {})))
 
 
-# Checked against the numbers of alsr_av and alsr_av_paper at 34, 53 and 75 m/s
-# (tests/analysis/test_component_derivatives.py). The teetering rotor carries no hub
-# moment (flap stop off), so its moments are r_hub x its forces: L = -z_h Y,
-# M = z_h X - x_h Z, N = x_h Y, with the hub 0.64-0.68 m above the c.g.
+# Checked against the numbers of the v1 presets alsr_av and alsr_av_paper at 34, 53 and
+# 75 m/s (tests/analysis/test_component_derivatives.py). Both fly with every physics
+# option on, and the signs below are theirs, not the v0 presets' (alsr_av_v0, ...). The
+# teeter stop is on, but at these trims the disc sits 0.06-0.21 rad inside it (tilt
+# 0.003-0.145 rad, stop 0.209 rad), so the hub carries no moment and the rotor's
+# moments are r_hub x its forces: L = -z_h Y, M = z_h X - x_h Z, N = x_h Y, with the hub
+# 0.58-0.65 m above and 0.11-0.16 m behind the c.g. The fin centre is above the c.g.
+# (z_v = -0.23 / -0.31 m), unlike v0's inverted fin below it.
 SIGN_NOTES: Mapping[str, SignNote] = MappingProxyType(
     {
         "X_u": _note(
@@ -355,13 +359,16 @@ SIGN_NOTES: Mapping[str, SignNote] = MappingProxyType(
         "X_q": _note(
             "The total is the kinematic -w_0 (remainder); the rotor's part is positive: "
             "the disc lags the pitching shaft (flapping q/Omega), i.e. tilts forward "
-            "relative to it, tilting the thrust forward.",
+            "relative to it, tilting the thrust forward. The lag goes as 1/gamma, so the "
+            "v1 Lock numbers (3.5-4.0, v0's ~1.9-2.0) halve it.",
             {"rotor": 1, "remainder": -1, "total": -1},
         ),
         "Z_u": _note(
-            "Rotor thrust grows with speed (Z_u < 0), less so the faster it flies; the "
-            "tail's part changes sign between 34 and 53 m/s and the total turns slightly "
-            "positive at 75 m/s.",
+            "Rotor thrust grows with speed (Z_u < 0), less so the faster it flies. The "
+            "tail's part, 2 Z_tail / (m V) plus the lift lost as u lowers the tail's "
+            "angle at fixed w, is positive except where the tail carries enough up load "
+            "(alsr_av at 34 m/s); the total turns slightly positive at 75 m/s. No fixed "
+            "sign for the tail or the total.",
             {"rotor": -1, "fuselage": -1},
         ),
         "Z_w": _note(
@@ -377,19 +384,26 @@ SIGN_NOTES: Mapping[str, SignNote] = MappingProxyType(
         "M_u": _note(
             "Speed stability, a rotorcraft term (a conventional aircraft's M_u is ~0): the "
             "rotor's drag X_u acting at the hub above the c.g. (z_h X_u > 0), i.e. the disc "
-            "blowing back with speed, pitches the nose up. The tail's part changes sign "
-            "between 34 and 53 m/s.",
+            "blowing back with speed, pitches the nose up. The tail's part has no fixed "
+            "sign (negative for alsr_av at 34 m/s only, like its Z_u).",
             {"rotor": 1, "total": 1},
         ),
         "M_w": _note(
-            "Static stability comes from the tail alone: the rotor is unstable in angle of "
-            "attack (M_w > 0, as a helicopter's), chiefly z_h X_w with X_w < 0 above the "
-            "c.g.; the tail's 1/2 rho V S a x_h / I_yy (x_h < 0) outweighs it.",
-            {"rotor": 1, "tail": -1, "total": -1},
+            "Static stability comes from the tail, 1/2 rho V S a x_h / I_yy (x_h < 0). The "
+            "rotor's part has no fixed sign: z_h X_w > 0 (the rearward thrust increment at "
+            "the hub above the c.g., a helicopter's angle-of-attack instability) against "
+            "-x_h Z_w < 0 (the thrust increment at the hub behind the c.g.). alsr_av's "
+            "(x_h = -0.11 m) is positive at all three speeds; alsr_av_paper's (x_h = "
+            "-0.16 m) positive at 34 m/s and negative at 53 and 75 m/s. v0's hub, less "
+            "far behind the c.g., made it positive throughout.",
+            {"tail": -1, "total": -1},
         ),
         "M_q": _note(
-            "Pitch damping: the tail's -1/2 rho V S a x_h^2 / I_yy and the rotor's flap "
-            "lag (z_h X_q < 0 with the disc lagging the pitching shaft), of similar size.",
+            "Pitch damping: the tail's -1/2 rho V S a x_h^2 / I_yy (the larger part, "
+            "1.0-3.5x the rotor's, more so the faster) and the rotor's flap lag "
+            "(z_h X_q < 0 with the disc lagging the pitching shaft), less the thrust "
+            "change at the hub behind the c.g. (-x_h Z_q > 0). The rotor's part is a "
+            "third to a half of v0's: the Lock number nearly doubled, halving the lag.",
             {"rotor": -1, "tail": -1, "total": -1},
         ),
         "X_Omega": _note(
@@ -402,7 +416,12 @@ SIGN_NOTES: Mapping[str, SignNote] = MappingProxyType(
             {"rotor": -1, "total": -1},
         ),
         "M_Omega": _note(
-            "Small, and changes sign between 34 and 53 m/s (both presets): no fixed sign.",
+            "The added thrust acts at the hub behind the c.g. (-x_h Z_Omega < 0, nose "
+            "down) and outweighs its rearward part at the hub above it (z_h X_Omega > 0): "
+            "M_Omega < 0, by a small margin for alsr_av at 34 m/s (-0.005 1/s, the two "
+            "terms within 15 % of each other). v0's hub, less far behind the c.g., gave it "
+            "no fixed sign.",
+            {"rotor": -1, "total": -1},
         ),
         "Q_u": _note(
             "More speed drives the rotor, through the advance ratio (the in-plane part, the "
@@ -427,30 +446,38 @@ SIGN_NOTES: Mapping[str, SignNote] = MappingProxyType(
             "A helicopter in autorotation has Q_theta0 < 0.",
         ),
         "Y_v": _note(
-            "Side-force damping: the fins (nearly all of it), the fuselage and the rotor's H "
-            "force turning with the in-plane wind.",
+            "Side-force damping: the fins (nearly all of it), the fuselage and the rotor, "
+            "whose disc the hub-wind flapping blows back away from the sideslip, tilting "
+            "the thrust against v (with alsr_av's TPP side force, a few per cent more).",
             {"rotor": -1, "fin": -1, "fuselage": -1, "total": -1},
         ),
         "L_v": _note(
-            "Rotor dihedral (negative: -z_h Y_v, the rotor side force at the hub above "
-            "the c.g.; in body flapping axes there is no blow-back away from the "
-            "sideslip; about 5x more at 53 m/s with flapping_axes='hub_wind') against the inverted "
-            "central fin below the c.g. (positive: its side force -1/2 rho u S a v acts "
-            "below the c.g.). The fin wins: L_v > 0, negative effective dihedral (a "
-            "sideslip to the right rolls the aircraft right), unlike a conventional "
-            "aircraft's L_v < 0.",
-            {"rotor": -1, "fin": 1, "total": 1},
+            "Both parts are now dihedral. The rotor's -z_h Y_v: solved in the hub-wind "
+            "frame, the flapping blows the disc back away from the sideslip and its thrust "
+            "tilts against v at the hub above the c.g. (4-6x the body-axes flapping's "
+            "L_v). The fin centre is above the c.g. (z_v < 0), so its side force "
+            "-1/2 rho u S a v acts above it: -z_v Y_v < 0, the larger part. L_v < 0: "
+            "positive effective dihedral (a sideslip to the right rolls the aircraft left), "
+            "as on a conventional aircraft; v0's inverted fin below the c.g. gave "
+            "L_v > 0.",
+            {"rotor": -1, "fin": -1, "total": -1},
         ),
         "L_p": _note(
             "Roll damping: the rotor's disc lags the rolling shaft and tilts the thrust "
-            "sideways at the hub height (-z_h Y_p); the fin adds -1/2 rho u S a z_v^2 / I_xx.",
-            {"rotor": -1, "fin": -1, "total": -1},
+            "sideways at the hub height (-z_h Y_p, most of it); the stabiliser halves at "
+            "+-y_e see p y_e as upwash (-1/2 rho V S a y_e^2 cos 2 alpha_e / I_xx, the "
+            "tail_rate_velocity option, 0 in v0); the fin adds -1/2 rho u S a z_v^2 / I_xx.",
+            {"rotor": -1, "tail": -1, "fin": -1, "total": -1},
         ),
         "L_r": _note(
-            "Yaw rate sweeps the aft fin sideways and its side force acts below the c.g.: "
-            "a left roll for a right yaw, L_r < 0, where a conventional aircraft (fin "
-            "above the c.g., and its wing) has L_r > 0.",
-            {"fin": -1, "total": -1},
+            "Yaw rate sweeps the aft fin sideways and its side force acts above the c.g.: "
+            "a right roll for a right yaw (-x_v z_v Y_v / I_xx > 0), as on a "
+            "conventional aircraft (v0's fin below the c.g. gave L_r < 0). The rotor adds "
+            "0.32-0.34 1/s (0.001-0.002 in v0): the hub-wind flapping sees the shaft-axes "
+            "roll rate p cos i_M - r sin i_M, so a yaw rate acts on the disc as a roll "
+            "rate to the left (about -L_p tan i_M). The tail's part (differential lift of the "
+            "halves from r y_e) follows the sign of the tail load: no fixed sign.",
+            {"rotor": 1, "fin": 1, "total": 1},
         ),
         "N_v": _note(
             "Weathercock stability from the fins, -1/2 rho u S a x_v / I_zz with x_v < 0; "
@@ -458,14 +485,18 @@ SIGN_NOTES: Mapping[str, SignNote] = MappingProxyType(
             {"fin": 1, "total": 1},
         ),
         "N_p": _note(
-            "The fin below the c.g. sees a sideslip -p z_v when rolling: N_p < 0 (opposite "
-            "in sign to a conventional fin's above the c.g.); the rotor's x_h Y_p (hub "
-            "slightly aft, Y_p < 0) is positive and smaller.",
-            {"rotor": 1, "fin": -1, "total": -1},
+            "The fin above the c.g. sees a sideslip -p z_v > 0 when rolling right: its "
+            "force to the left behind the c.g. yaws the nose right, N_p > 0 (v0's fin "
+            "below the c.g. gave N_p < 0). The rotor's x_h Y_p (hub aft, Y_p < 0) is "
+            "positive as well; the stabiliser's part is small and negative, adverse yaw: "
+            "the down-going half's lift tilts forward with its upwash.",
+            {"rotor": 1, "tail": -1, "fin": 1, "total": 1},
         ),
         "N_r": _note(
-            "Yaw damping from the fins, -1/2 rho u S a x_v^2 / I_zz.",
-            {"fin": -1, "total": -1},
+            "Yaw damping from the fins, -1/2 rho u S a x_v^2 / I_zz, and a little from "
+            "the stabiliser halves' differential drag (the outer half of the yaw is "
+            "faster).",
+            {"tail": -1, "fin": -1, "total": -1},
         ),
         "X_theta0": _note(
             "Collective adds thrust along the tilted-back disc: drag.",
@@ -473,7 +504,9 @@ SIGN_NOTES: Mapping[str, SignNote] = MappingProxyType(
         ),
         "Z_theta0": _note("Collective adds thrust: lift.", {"rotor": -1, "total": -1}),
         "M_theta0": _note(
-            "The added thrust's rearward part acts at the hub above the c.g.: nose up.",
+            "The added thrust's rearward part acts at the hub above the c.g., nose up "
+            "(z_h X_theta0 > 0); the thrust itself at the hub behind the c.g. takes back "
+            "56-88 % of it (-x_h Z_theta0 < 0). Nose up.",
             {"rotor": 1, "total": 1},
         ),
         "M_B1": _note(
@@ -506,14 +539,14 @@ SIGN_NOTES: Mapping[str, SignNote] = MappingProxyType(
             {"fin": 1, "total": 1},
         ),
         "L_rud": _note(
-            "That fin force to the left acts below the c.g.: it rolls right, into the "
-            "turn, where a conventional fin above the c.g. rolls against it.",
-            {"fin": 1, "total": 1},
+            "That fin force to the left acts above the c.g.: it rolls left, against the "
+            "turn, as a conventional fin does (v0's fin below the c.g. rolled into it).",
+            {"fin": -1, "total": -1},
         ),
         "M_T": _note(
-            "Both presets put the thrust line above the c.g. (thrust_z < 0): thrust "
-            "pitches the nose down, z_p / I_yy.",
-            {"propeller": -1, "total": -1},
+            "z_p / I_yy, no fixed sign: alsr_av's thrust line is 6 mm above the c.g. "
+            "(thrust_z < 0, nose down, M_T ~ -5e-5), alsr_av_paper's 74 mm below it "
+            "(nose up).",
         ),
     }
 )

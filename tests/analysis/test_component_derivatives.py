@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import math
 import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -25,6 +26,7 @@ from alsr_gym.analysis.derivatives import (
     markdown_tables,
     without,
 )
+from alsr_gym.dynamics import ControlIdx as C
 from alsr_gym.dynamics import StateIdx as S
 from alsr_gym.dynamics import diagnostics
 from alsr_gym.params import AircraftParams, preset
@@ -52,10 +54,12 @@ def _rho(p: AircraftParams, cd: ComponentDerivatives) -> float:
 @pytest.mark.parametrize("airspeed", SPEEDS)
 def test_parts_sum_to_the_total(name: str, airspeed: float) -> None:
     # every part is its own linearisation, so this holds only if the kernel's
-    # components are additive (no interaction between them)
+    # components are additive (no interaction between them); what is left is the
+    # central differences' rounding over six linearisations (measured up to 1.5e-9 with
+    # the v1 presets; an interaction between components would show at 1e-4 and above)
     cd = _table(name, airspeed)
     err = np.abs(cd.parts.sum(axis=0) - cd.total)
-    assert np.all(err <= 1e-9 * np.maximum(1.0, np.abs(cd.total))), err.max()
+    assert np.all(err <= 5e-9 * np.maximum(1.0, np.abs(cd.total))), err.max()
     # and the table is not trivially zero: each component contributes something
     for k, comp in enumerate(COMPONENTS):
         assert np.abs(cd.parts[k]).max() > 1e-3, comp
@@ -63,11 +67,21 @@ def test_parts_sum_to_the_total(name: str, airspeed: float) -> None:
 
 @pytest.mark.parametrize("component", ["tail", "fin", "fuselage"])
 def test_a_removed_component_contributes_nothing(component: str) -> None:
+    """A component of zero size is credited with exactly nothing.
+
+    The sum is held to the same 5e-9 as :func:`test_parts_sum_to_the_total`, not 1e-9:
+    with ``tail_rate_velocity`` (v1) the stabiliser halves see +-p y_e, whose lift
+    changes cancel in Z_p, and the cancellation leaves the central differences'
+    rounding, 7.6e-10 in the tail's and in the fuselage's Z_p, 1.5e-9 of the sum (fin
+    removed, 53 m/s; 2.6e-10 with the option off). The fin-removed trim is the full
+    one (the fin carries no load in symmetric flight), so this is the full model's
+    rounding.
+    """
     p = without(_params("alsr_av"), component)
     cd = component_derivatives(p, trim(p, 53.0).raise_if_failed())
     k = COMPONENTS.index(component)
     assert np.all(cd.parts[k] == 0.0)
-    assert np.all(np.abs(cd.parts.sum(axis=0) - cd.total) <= 1e-9 * np.maximum(1, np.abs(cd.total)))
+    assert np.all(np.abs(cd.parts.sum(axis=0) - cd.total) <= 5e-9 * np.maximum(1, np.abs(cd.total)))
     # the others still contribute at the new trim
     assert abs(cd.value("Z_w", "rotor")) > 0.1
     full = _table("alsr_av", 53.0)
@@ -104,22 +118,80 @@ def test_fin_derivatives_against_strip_theory(name: str) -> None:
         assert cd.value(key, "fin") == pytest.approx(value, rel=1e-5), key
 
 
+def _tail_rho_v_s_a(p: AircraftParams, cd: ComponentDerivatives) -> float:
+    """rho V S a cos(2 ae): the bounded lift law a sin(ae) cos(ae) has the slope
+    a cos(2 ae) at the tail's angle ae = alpha + i_HS - tau_e delta_e (the mean
+    elevon, zero at these trims)."""
+    t = p.tail
+    elev = 0.5 * (cd.u0[C.ELEVON_L] + cd.u0[C.ELEVON_R])
+    ae = cd.alpha + t.hs_incidence - t.elevon_effectiveness * elev
+    return _rho(p, cd) * cd.airspeed * t.hs_area * t.hs_lift_slope * math.cos(2.0 * ae)
+
+
 @pytest.mark.parametrize("name", PRESETS)
 @pytest.mark.parametrize("airspeed", SPEEDS)
 def test_tail_pitch_damping_against_the_closed_form(name: str, airspeed: float) -> None:
-    # M_q = -1/2 rho V S a x_h^2 / I_yy, with the bounded lift law a sin(ae) cos(ae)
-    # giving the slope a cos(2 ae) at the tail's angle ae = alpha + i_HS; drag and the
-    # inclined flow are left out of the closed form (hence 2 %)
+    """M_q = -1/2 rho V S a x_h^2 / I_yy and M_w = 1/2 rho V S a x_h / I_yy.
+
+    The v0 test also required ``tail_rate_velocity`` off; v1 turns it on, but its
+    p y_e and r y_e velocities are zero at a symmetric trim and do not depend on q or
+    w, so the closed form is unchanged: the test's assumption was stale, not the
+    closed form. Drag and the inclined flow are left out of it (hence 2 %; measured
+    0.12-0.33 % over the six trims). ``hs_z = 0`` keeps q z_h out of the tail's u.
+    """
     p, cd = _params(name), _table(name, airspeed)
     t = p.tail
-    assert t.hs_z == 0.0 and not p.options.tail_rate_velocity
-    ae = cd.alpha + t.hs_incidence
-    slope = t.hs_lift_slope * math.cos(2.0 * ae)
-    rho_v_s_a = _rho(p, cd) * cd.airspeed * t.hs_area * slope
+    assert t.hs_z == 0.0
+    rho_v_s_a = _tail_rho_v_s_a(p, cd)
     m_q = -0.5 * rho_v_s_a * t.hs_x**2 / p.mass.iyy
     m_w = 0.5 * rho_v_s_a * t.hs_x / p.mass.iyy
     assert cd.value("M_q", "tail") == pytest.approx(m_q, rel=0.02)
     assert cd.value("M_w", "tail") == pytest.approx(m_w, rel=0.02)
+
+
+@pytest.mark.parametrize("name", PRESETS)
+@pytest.mark.parametrize("airspeed", SPEEDS)
+def test_tail_roll_damping_against_the_closed_form(name: str, airspeed: float) -> None:
+    """L_p of the stabiliser = -1/2 rho V S a y_e^2 cos(2 ae) / I_xx, y_e = elevon_arm.
+
+    With ``tail_rate_velocity`` each half (area S/2 at y = +-y_e) sees the upwash
+    p y, its lift change -1/2 rho V (S/2) a cos(2 ae) p y acts at the arm y, and the
+    two add. Drag and the inclined flow are left out (2 %; measured 0.12-0.33 %, the
+    same residual as M_q's). Without the option (v0) the tail has no L_p at all.
+    """
+    p, cd = _params(name), _table(name, airspeed)
+    assert p.options.tail_rate_velocity and p.tail.hs_z == 0.0
+    l_p = -0.5 * _tail_rho_v_s_a(p, cd) * p.tail.elevon_arm**2 / p.mass.ixx
+    assert cd.value("L_p", "tail") == pytest.approx(l_p, rel=0.02)
+    v0 = _params(f"{name}_v0")
+    assert not v0.options.tail_rate_velocity
+    assert _table(f"{name}_v0", airspeed).value("L_p", "tail") == 0.0
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_hub_wind_flapping_gives_rotor_dihedral(name: str) -> None:
+    """The hub-wind flapping blows the disc back away from a sideslip: rotor L_v < 0.
+
+    Against the same preset re-trimmed with body-axes flapping (the paper's Eq. (1),
+    which sees no sideslip in the flapping) and, for alsr_av, without the TPP side
+    force too: the dihedral is the flapping frame's, not the side force's. Measured
+    at 53 m/s: L_v rotor -0.192 (alsr_av) and -0.200 (alsr_av_paper) 1/(m s) against
+    -0.035 and -0.039 with body axes, 5x; without the side force alsr_av's is -0.186.
+    """
+    p = _params(name)
+    assert p.options.flapping_axes == "hub_wind"
+    for airspeed in SPEEDS:
+        assert _table(name, airspeed).value("L_v", "rotor") < 0.0
+    hub_wind = _table(name, 53.0).value("L_v", "rotor")
+    body = replace(p, options=replace(p.options, flapping_axes="body", rotor_side_force=False))
+    l_v_body = component_derivatives(body, trim(body, 53.0).raise_if_failed()).value("L_v", "rotor")
+    assert hub_wind < 3.0 * l_v_body < 0.0
+    if p.options.rotor_side_force:
+        no_sf = replace(p, options=replace(p.options, rotor_side_force=False))
+        l_v_no_sf = component_derivatives(no_sf, trim(no_sf, 53.0).raise_if_failed()).value(
+            "L_v", "rotor"
+        )
+        assert l_v_no_sf < 3.0 * l_v_body
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -160,11 +232,40 @@ def test_remainder_is_the_rigid_body_kinematics(name: str) -> None:
 @pytest.mark.parametrize("name", PRESETS)
 @pytest.mark.parametrize("airspeed", SPEEDS)
 def test_rotor_moments_are_hub_arm_times_rotor_forces(name: str, airspeed: float) -> None:
-    # the teetering rotor (flap stop off) transmits no hub moment: its moment is
-    # r_hub x F, so the moment rows follow from its force rows; this also checks the
-    # undoing of A's inertia coupling (I_xz != 0 in both presets)
+    """Off its teeter stop the rotor's moment is r_hub x F: moment rows from force rows.
+
+    The v0 test required the flap stop off and I_xz != 0, and both fail for v1 (stop
+    on, I_xz = 0); the relation itself still holds to 8e-10. The stop adds a hub
+    moment only with the disc on it, and at these trims the disc tilt is 0.003-0.145
+    rad against a 0.209 rad stop (the 1e-6 linearisation steps never reach it). The
+    hub-wind frame changes how the disc tilts, not where its force acts, and the TPP
+    side force acts at the hub too. The undoing of A's inertia coupling, which
+    I_xz = 0 no longer exercises, is checked by
+    :func:`test_rotor_moments_with_product_of_inertia`.
+    """
     p, cd = _params(name), _table(name, airspeed)
-    assert not p.options.flap_stop and not p.options.gyroscopic and p.mass.ixz != 0.0
+    assert p.options.flap_stop and not p.options.gyroscopic
+    diag = diagnostics(cd.x0, cd.u0, p)
+    assert float(diag["at_stop"]) == 0.0 and float(diag["hub_mx"]) == float(diag["hub_my"]) == 0.0
+    assert float(diag["teeter"]) < p.rotor.teeter_stop - 0.05
+    _check_rotor_moment_arms(p, cd)
+
+
+def test_rotor_moments_with_product_of_inertia() -> None:
+    """The same relation with I_xz = 5 kg m^2 put back into alsr_av (re-trimmed).
+
+    Both v1 presets have I_xz = 0, so the moment rows there never mix L and N; with
+    I_xz != 0 the A rows of p and r do, and only a correct undoing of I^-1 gives
+    r_hub x F back.
+    """
+    p = _params("alsr_av")
+    p = replace(p, mass=replace(p.mass, ixz=5.0))
+    cd = component_derivatives(p, trim(p, 53.0).raise_if_failed())
+    assert float(diagnostics(cd.x0, cd.u0, p)["at_stop"]) == 0.0
+    _check_rotor_moment_arms(p, cd)
+
+
+def _check_rotor_moment_arms(p: AircraftParams, cd: ComponentDerivatives) -> None:
     rot = cd.parts[COMPONENTS.index("rotor")]
     m, ms = p.mass.mass, p.mass
     hx, hz = p.rotor.hub_x, p.rotor.hub_z
@@ -194,6 +295,14 @@ def _markdown_signs(text: str) -> dict[tuple[str, str], float]:
 
 @pytest.mark.parametrize("name", PRESETS)
 def test_the_53_table_has_the_signs_the_notes_state(name: str) -> None:
+    """The printed 53 m/s table of each v1 preset has every sign the notes state.
+
+    The notes were rewritten for v1 (the fin above the c.g., hub-wind flapping, tail
+    rate terms, the re-identified hub and Lock number): L_v, L_r, N_p and L_rud of the
+    fin, and so the totals, changed sign from v0; the rotor's M_w lost its sign
+    (alsr_av_paper's is negative at 53 and 75 m/s), M_T too (the presets' thrust lines
+    lie either side of the c.g.), while M_Omega gained one (negative).
+    """
     cd = _table(name, 53.0)
     printed = _markdown_signs(cd.to_markdown())
     stated = 0
@@ -217,6 +326,34 @@ def test_the_notes_hold_across_the_speed_range(name: str, airspeed: float) -> No
         for comp, sign in note.signs.items():
             value = cd.value(key, comp)
             assert value * sign > 0, f"{name} {airspeed} m/s: {key} {comp} = {value:+g}"
+
+
+@pytest.mark.parametrize(
+    ("key", "comp"), [("M_w", "rotor"), ("M_T", "total"), ("Q_theta0", "total"), ("Z_u", "tail")]
+)
+def test_the_notes_without_a_sign_really_have_none(key: str, comp: str) -> None:
+    # a note states no sign where the v1 presets or the speeds disagree; these four
+    # say so in their text, so both signs must occur over the six trims
+    assert comp not in SIGN_NOTES[key].signs
+    values = [_table(n, v).value(key, comp) for n in PRESETS for v in SPEEDS]
+    assert min(values) < 0.0 < max(values), values
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_the_fin_moved_above_the_cg_flips_its_roll_and_cross_terms(name: str) -> None:
+    # v1 moved the fin centre from below the c.g. (v0, z_v > 0) to above it: every
+    # fin term with one factor z_v (L_v, L_r, N_p, L_rud) changes sign, those with none
+    # or two (N_v, N_r, L_p, N_rud) keep theirs
+    v0, v1 = _params(f"{name}_v0").tail.vs_z, _params(name).tail.vs_z
+    assert v0 > 0.0 > v1
+    for key, flips in (
+        ("L_v", True), ("L_r", True), ("N_p", True), ("L_rud", True),
+        ("N_v", False), ("N_r", False), ("L_p", False), ("N_rud", False),
+    ):  # fmt: skip
+        for airspeed in SPEEDS:
+            old = _table(f"{name}_v0", airspeed).value(key, "fin")
+            new = _table(name, airspeed).value(key, "fin")
+            assert (old * new < 0.0) == flips, (key, airspeed, old, new)
 
 
 def test_markdown_lists_every_entry_with_its_unit() -> None:
