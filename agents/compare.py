@@ -268,7 +268,8 @@ def plots(
         fig.savefig(out / f"time_histories_{task.lower()}.png", dpi=100)
         plt.close(fig)
 
-    learning_curves(out, tasks, checkpoints)
+    if any(r["kind"] in ("ppo", "residual") for r in rows):  # only for agents scored here
+        learning_curves(out, tasks, checkpoints)
 
 
 def learning_curves(out: Path, tasks: tuple[str, ...], checkpoints: Path) -> None:
@@ -320,7 +321,8 @@ def merge(out: Path, parts: list[Path], cases: int, checkpoints: Path) -> None:
     kinds = tuple(k for k in CONTROLLERS if any(r["kind"] == k for r in rows))
     write_tables(out, rows, tasks, levels, kinds, cases)
     plots(out, rows, tasks, levels, kinds, checkpoints, histories=False)
-    learning_curves(out, tasks, checkpoints)
+    if any(k in ("ppo", "residual") for k in kinds):
+        learning_curves(out, tasks, checkpoints)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -152,26 +152,30 @@ def design_report(out: Path) -> dict[str, Any]:
         lines += [
             "",
             "With the first-order flap lag the model leaves out (`alsr_gym.analysis.flapping`;"
-            " the controller does not see it): least-damped closed-loop root (faster than "
-            "0.3 1/s) and largest |z| over the non-integrator roots, quasi-static / lagged.",
+            " the controller does not see it), quasi-static / lagged: the least-damped "
+            "closed-loop root faster than 0.3 1/s, the least-damped of the fast attitude "
+            "loops (real part below -8 1/s), and the largest |z| over the non-integrator roots.",
             "",
-            "| V (m/s) | least zeta | least-damped root (1/s) | largest |z| |",
-            "|---|---|---|---|",
+            "| V (m/s) | least zeta | its root (1/s) | least zeta, fast loops | its root (1/s) "
+            "| largest |z| |",
+            "|---|---|---|---|---|---|",
         ]
         for p in sched.points:
             cells = []
             for ev in (np.linalg.eigvals(p.closed_loop_discrete()),
                        closed_loop_with_flap_lag(p, params, sched.dt)):
                 sc = np.log(ev.astype(complex)) / sched.dt
-                sc = sc[np.abs(sc) > 0.3]
-                i = int(np.argmin(-sc.real / np.abs(sc)))
                 zm = np.abs(ev)[np.abs(np.abs(ev) - 1.0) > 1e-9].max()
-                cells.append((-sc[i].real / abs(sc[i]), sc[i], zm))
-            (z0, s0, m0), (z1, s1, m1) = cells
-            lines.append(
-                f"| {p.airspeed:g} | {z0:.3f} / {z1:.3f} | {s0.real:+.2f}{abs(s0.imag):+.2f}i / "
-                f"{s1.real:+.2f}{abs(s1.imag):+.2f}i | {m0:.5f} / {m1:.5f} |"
-            )
+                row = []
+                for sf in (sc[np.abs(sc) > 0.3], sc[sc.real < -8.0]):
+                    i = int(np.argmin(-sf.real / np.abs(sf)))
+                    row.append((-sf[i].real / abs(sf[i]), sf[i]))
+                cells.append((row, zm))
+            (r0, m0), (r1, m1) = cells
+            txt = [f"{r0[k][0]:.3f} / {r1[k][0]:.3f} | {r0[k][1].real:+.2f}"
+                   f"{abs(r0[k][1].imag):+.2f}i / {r1[k][1].real:+.2f}{abs(r1[k][1].imag):+.2f}i"
+                   for k in (0, 1)]
+            lines.append(f"| {p.airspeed:g} | {txt[0]} | {txt[1]} | {m0:.5f} / {m1:.5f} |")
         axes[t_i].set_title(f"{task}: x open loop, o closed loop")
         axes[t_i].set_xlim(-12, 1)
         axes[t_i].axvline(0, color="k", lw=0.6)

@@ -592,8 +592,9 @@ def full_physics_start(variant: str) -> AircraftParams:
         raise ValueError(f"variant must be 'live' or 'paper', got {variant!r}")
     p = alsr_av_v0() if variant == "live" else alsr_av_paper_v0()
     # The TPP side force is physics (the live preset has it), but Table 1's lateral cyclic
-    # A1 can only be met without it (it moves A1 by +1.4 to +1.7 deg at every speed), so
-    # the paper's own model cannot have had it: the paper preset leaves it out.
+    # A1 can only be met without it (it moves A1 by +1.1 to +1.9 deg, and the live fit
+    # misses A1 by 1.4-1.7 deg at every speed), so the paper's own model cannot have had
+    # it: the paper preset leaves it out.
     p = replace(
         p,
         options=replace(

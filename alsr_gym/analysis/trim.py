@@ -391,8 +391,9 @@ class EnvelopeEdge:
     failed_at : float
         The next slower speed tried, which does not trim (m/s).
     limit : str
-        What binds there: the failed trim's message (the unbalanced equations and the
-        unknowns at their bounds).
+        What binds there: the unknowns of the last trim nearest their bounds (within a
+        fifth of their range), then the failed trim's message (the unbalanced equations
+        and any unknowns at their bounds).
     trim : TrimResult
         The trim at ``airspeed``.
     """
@@ -434,4 +435,19 @@ def slow_envelope_edge(
             hi, good = mid, tr
         else:
             lo, bad = mid, tr
-    return EnvelopeEdge(hi, lo, bad.message, good)
+    prob = _Problem(params, hi, 0.0, 0.0, "paper", None, None, 0.0, power_off)
+    near = []
+    for name, v, a, b in zip(prob.names, good.unknowns.values(), prob.lower, prob.upper,
+                             strict=True):
+        span = b - a
+        bound = a if v - a < b - v else b
+        if abs(v - bound) < 0.2 * span:
+            k = 1.0 if name in ("T_prop",) else 1.0 / _DEG
+            unit = " N" if name == "T_prop" else " deg"
+            near.append(f"{name} {v * k:.2f}{unit} (bound {bound * k:.2f}{unit})")
+    where = (
+        f"at {hi:.2f} m/s the unknowns nearest their bounds: {', '.join(near)}; "
+        if near
+        else f"at {hi:.2f} m/s no unknown is near its bound; "
+    )
+    return EnvelopeEdge(hi, lo, where + bad.message, good)

@@ -180,8 +180,8 @@ _COMMON_ARGS = (
     ---------------
     * v1: the re-identified physical preset (every published number, physical
       constraints: hub-wind flapping, tail rate terms, rotor side force, teeter stop) and
-      rotor ground effect; a state outside the model's validity ends the episode as
-      "diverged".
+      rotor ground effect; ``info["rotor"]`` reports the rotor model's validity state; a
+      blown-up state ends the episode with its own reason, "diverged".
     * v0: first release (preset ``alsr_av_v0``, no ground effect); kept so that its
       published results stay reproducible.
 """

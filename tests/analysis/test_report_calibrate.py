@@ -40,12 +40,16 @@ def test_cli_report_and_trim(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     assert "Phugoid" in printed and "UNSTABLE" in printed and "trim failed" in printed
 
 
-def test_calibrate_recovers_a_perturbed_parameter(paper_params: AircraftParams) -> None:
+def test_calibrate_recovers_a_perturbed_parameter() -> None:
     """Starting from I_yy 30 % off, fitting I_yy and J brings Table 2 back within tolerance.
 
-    The preset was fitted to Tables 1-2 only, so only those groups are weighted here (with
-    Tables 4-6 in the objective its I_yy is not the optimum: that is the point of them).
+    The v0 paper preset was fitted to Tables 1-2 only, so only those groups are weighted
+    here (with Tables 4-6 in the objective its I_yy is not the optimum: that is the point
+    of them).
     """
+    from alsr_gym.params import alsr_av_paper_v0
+
+    paper_params = alsr_av_paper_v0()
     start = set_param(paper_params, "mass.iyy", 1.3 * paper_params.mass.iyy)
     start = set_param(start, "rotor.polar_inertia", 0.8 * paper_params.rotor.polar_inertia)
     res = calibrate(

@@ -120,7 +120,7 @@ def test_slow_envelope_edge_names_the_binding_limit() -> None:
     edge = slow_envelope_edge(alsr_av())
     assert 20.0 < edge.airspeed < 34.0
     assert edge.trim.success and edge.failed_at < edge.airspeed
-    assert "unknowns at their bounds" in edge.limit
+    assert "nearest their bounds" in edge.limit and "trim failed" in edge.limit
 
 
 def test_trim_rejects_a_non_params_argument() -> None:
