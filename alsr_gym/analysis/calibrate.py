@@ -603,6 +603,10 @@ def full_physics_start(variant: str) -> AircraftParams:
             tail_rate_velocity=True,
             rotor_side_force=variant == "live",
             flap_stop=True,
+            # both keep the paper's printed a1s denominator (1 + mu^2/2): blade-element
+            # theory gives (1 - mu^2/2), but with it the live re-identification could not
+            # trim at 75 m/s and missed Table 1's B1 by 3.1-3.2 deg at 34 and 53 m/s
+            # (docs/model.md); Table 1 was computed with the printed form
         ),
     )
     return with_values(

@@ -89,6 +89,7 @@ class D(IntEnum):
     ALPHA_MAX = 33
     HUB_MX = 34
     HUB_MY = 35
+    FLAP_FRAME_ANGLE = 36
 
 
 N_DIAG = len(D)
@@ -407,6 +408,9 @@ def evaluate_core(
         diag[D.TEETER] = teeter
         diag[D.HUB_MX] = hub_mx
         diag[D.HUB_MY] = hub_my
+        # the angle from shaft axes to the frame the flapping was solved in (beta_h for
+        # the hub-wind frame, 0 otherwise), so the closed form can be re-run outside
+        diag[D.FLAP_FRAME_ANGLE] = math.atan2(sw, cw)
         diag[D.CONVERGED] = 1.0 if conv else 0.0
         diag[D.ITERATIONS] = iters
         if air_data:

@@ -1,7 +1,8 @@
 """Check ``rotor_closed_form`` against an independent blade-element integration.
 
-The truth here is a plain-numpy blade-element (BEM) model of a teetering rigid rotor,
-written from first principles and sharing no algebra with the closed form:
+The truth here is the plain-numpy blade-element (BEM) model of a teetering rigid rotor in
+``alsr_gym.analysis.blade_element``, written from first principles and sharing no algebra
+with the closed form, run in its small-angle mode (the closed form's assumptions):
 
 * non-dimensional radius ``r`` in [0, 1], azimuth ``psi`` from over the tail, rotor
   counter-clockwise seen from above (advancing blade at ``psi = 90 deg``);
@@ -20,7 +21,7 @@ written from first principles and sharing no algebra with the closed form:
 
 The integrands are polynomials in ``r`` and trigonometric polynomials in ``psi``, so
 Gauss-Legendre in ``r`` and a uniform azimuth grid integrate them exactly to rounding;
-the flap equations are affine in ``(a1s, b1s)`` and are solved by a 2x2 linear solve.
+the flap equations are affine in ``(a1s, b1s)`` and the solver meets them to rounding.
 The mean induced inflow ``nu`` is taken from the closed form run in the paper's
 fixed-``C_T`` inflow mode, so only the blade-element part is under test.
 
@@ -40,9 +41,9 @@ from __future__ import annotations
 import itertools
 import math
 
-import numpy as np
 import pytest
 
+from alsr_gym.analysis.blade_element import Aerofoil, blade_element_rotor
 from alsr_gym.dynamics.rotor import rotor_closed_form
 
 A_LIFT = 5.73
@@ -50,12 +51,6 @@ SIGMA = 0.108
 LOCK = 2.75
 CD0 = 0.033
 CT_FIXED = 0.013
-
-# exact quadrature for the polynomial / trigonometric integrands (degree <= ~6)
-_R_NODES, _R_WEIGHTS = np.polynomial.legendre.leggauss(12)
-_R = 0.5 * (_R_NODES + 1.0)  # map [-1, 1] -> [0, 1]
-_WR = 0.5 * _R_WEIGHTS
-_PSI = np.linspace(0.0, 2.0 * np.pi, 128, endpoint=False)
 
 TIGHT = 1e-9
 
@@ -105,47 +100,18 @@ def _closed(mu, lam_s, theta0, a1c, b1c, kappa, derived=True, ct_fixed=CT_FIXED)
     }
 
 
-def _blade_loads(mu, lam_s, theta0, a1c, b1c, nu, kappa, a1s, b1s, cd=CD0):
-    """Blade-element loads in the TPP for given flapping; returns a dict."""
-    r = _R[:, None]
-    psi = _PSI[None, :]
-    lam_tpp = lam_s + mu * a1s - nu
-    theta = theta0 - (a1c - b1s) * np.cos(psi) - (b1c + a1s) * np.sin(psi)
-    u_t = r + mu * np.sin(psi)
-    u_p = lam_tpp - kappa * nu * r * np.cos(psi)
-    lift = A_LIFT * (theta * u_t**2 + u_p * u_t)  # dL / (rho c (Omega R)^2 R / 2)
-    force = cd * u_t**2 - A_LIFT * (theta * u_t + u_p) * u_p  # dD - dL U_P / U_T
-
-    def rint(f):  # integrate over r, keep psi
-        return np.sum(_WR[:, None] * f, axis=0)
-
-    moment = rint(r * lift)
-    return {
-        "ct": 0.5 * np.mean(rint(lift)),
-        "cq": 0.5 * np.mean(rint(r * force)),
-        "ch": 0.5 * np.mean(rint(force) * np.sin(_PSI)),
-        # the in-plane force opposes the blade's motion (sin psi, cos psi): + y is -cos
-        "cy": -0.5 * np.mean(rint(force) * np.cos(_PSI)),
-        "m_cos": 2.0 * np.mean(moment * np.cos(_PSI)),
-        "m_sin": 2.0 * np.mean(moment * np.sin(_PSI)),
-        "lam": lam_tpp,
-    }
-
-
 def bem_trim(mu, lam_s, theta0, a1c, b1c, nu, kappa, cd=CD0):
-    """Solve the teeter equilibrium for (a1s, b1s) and return the BEM loads."""
-
-    def residual(x):
-        out = _blade_loads(mu, lam_s, theta0, a1c, b1c, nu, kappa, x[0], x[1], cd)
-        return np.array([out["m_cos"], out["m_sin"]])
-
-    r0 = residual(np.zeros(2))
-    jac = np.column_stack([residual(e) - r0 for e in np.eye(2)])  # affine: exact
-    sol = np.linalg.solve(jac, -r0)
-    out = _blade_loads(mu, lam_s, theta0, a1c, b1c, nu, kappa, sol[0], sol[1], cd)
-    assert abs(out["m_cos"]) < 1e-12 and abs(out["m_sin"]) < 1e-12
-    out["a1s"], out["b1s"] = float(sol[0]), float(sol[1])
-    return out
+    """The blade-element rotor in the closed form's small-angle mode, inflow held at nu."""
+    foil = Aerofoil(A_LIFT, 100.0, cd, 6.0)  # small_angle: the aerofoil's stall is unused
+    res = blade_element_rotor(
+        mu, lam_s, theta0, a1c, b1c, foil, SIGMA, b1s_factor=kappa, small_angle=True,
+        nu=nu, start=(0.0, 0.0, nu),
+    )
+    assert res.converged
+    return {
+        "ct": res.ct, "ch": res.ch, "cq": res.cq, "cy": res.cy, "a1s": res.a1s,
+        "b1s": res.b1s, "lam": res.lam,
+    }
 
 
 # ------------------------------------------------------------------ BEM sanity

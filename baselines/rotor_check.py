@@ -1,0 +1,143 @@
+"""Where the tasks fly, is the closed-form rotor right? The blade-element check.
+
+    python -m baselines.rotor_check --out results/rotor [--cases 10] [--every 10]
+
+Flies the full-state LQR on the first ``--cases`` moderate-turbulence evaluation cases of
+each task (v1 envs), records every ``--every``-th state with the applied controls, and
+compares the closed form with the blade-element rotor (real aerofoil: stall at the
+preset's c_l,max, post-stall, reverse flow; :mod:`alsr_gym.analysis.rotor_check`) at each.
+Writes ``rotor_check.md`` and ``rotor_check.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+from alsr_gym import ENV_PRESETS, ENV_VERSION, env_id
+from alsr_gym.analysis.rotor_check import RotorComparison, compare_rotors
+from alsr_gym.envs import evaluation_set
+from alsr_gym.params import preset
+
+from .controller import LQRController
+
+TASKS = ("Stabilize", "Recovery", "Landing")
+
+
+def visited_states(task: str, cases: int, every: int) -> tuple[np.ndarray, np.ndarray]:
+    """States (N, 13) and applied controls (N, 7) the full-state LQR flies through."""
+    env = gym.make(env_id(task), turbulence="moderate")
+    ctrl = LQRController(task, "none", preset_name=ENV_PRESETS[ENV_VERSION])
+    xs, us = [], []
+    for seed, opts in evaluation_set(task, "moderate", cases):
+        obs, info = env.reset(seed=seed, options=opts)
+        ctrl.reset()
+        ctrl.update_info(info)
+        start, k = True, 0
+        while True:
+            if k % every == 0:
+                b = env.unwrapped.batch  # type: ignore[attr-defined]
+                xs.append(b.x[0].copy())
+                us.append(b.act[0].copy())
+            action, _ = ctrl.predict(obs, None, np.array([start]), True)
+            start = False
+            obs, _, te, tr, info = env.step(np.asarray(action, dtype=np.float32))
+            ctrl.update_info(info)
+            k += 1
+            if te or tr:
+                break
+    env.close()
+    return np.array(xs), np.array(us)
+
+
+def _summary(task: str, c: RotorComparison) -> str:
+    e = np.abs(c.thrust_error)
+    ea = np.abs(c.attached_error)
+    da = np.degrees(np.abs(c.a1s_blade - c.a1s_closed))
+    return (
+        f"| {task} | {c.mu.size} | {np.median(c.mu):.2f} ({c.mu.max():.2f}) | "
+        f"{100 * np.median(ea):.1f} / {100 * np.percentile(ea, 95):.1f} | "
+        f"{100 * np.median(e):.1f} / {100 * np.percentile(e, 95):.1f} / {100 * e.max():.1f} | "
+        f"{np.median(da):.2f} / {np.percentile(da, 95):.2f} | "
+        f"{100 * np.median(c.stalled):.0f} / {100 * np.percentile(c.stalled, 95):.0f} | "
+        f"{100 * np.mean(c.converged):.0f} % |"
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True)
+    p.add_argument("--cases", type=int, default=10)
+    p.add_argument("--every", type=int, default=10)
+    args = p.parse_args(argv)
+    if args.cases < 1 or args.every < 1:
+        p.error("--cases and --every must be >= 1")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    params = preset(ENV_PRESETS[ENV_VERSION])
+    t0 = time.perf_counter()
+    results = {}
+    for task in TASKS:
+        x, u = visited_states(task, args.cases, args.every)
+        results[task] = compare_rotors(params, x, u)
+        print(f"{task}: {len(x)} states ({time.perf_counter() - t0:.0f} s)", flush=True)
+    r = params.rotor
+    lines = [
+        "# Closed-form rotor against the blade-element rotor, where the tasks fly",
+        "",
+        f"Preset `{ENV_PRESETS[ENV_VERSION]}` (envs {ENV_VERSION}); the full-state LQR on the "
+        f"first {args.cases} moderate-turbulence evaluation cases of each task, every "
+        f"{args.every}th step; body rates zeroed in both rotors. Blade element: c_l,max = "
+        f"{r.cl_max:g} (stall at {np.degrees(r.cl_max / r.lift_slope):.1f} deg), "
+        "Viterna-Corrigan post-stall, reverse flow; `alsr_gym.analysis.blade_element`.",
+        "",
+        "| task | states | mu median (max) | thrust error, no stall: median / 95 % (%) | "
+        "thrust error median / 95 % / max (%) | a1s error median / 95 % (deg) | "
+        "stalled area median / 95 % (%) | BEM converged |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    lines += [_summary(t, c) for t, c in results.items()]
+    bins = [0.0, 0.2, 0.3, 0.4, 0.5, 0.6, 1.0]
+    allc = list(results.values())
+    mu = np.concatenate([c.mu for c in allc])
+    err = np.concatenate([c.thrust_error for c in allc])
+    lines += ["", "Thrust error against advance ratio (all tasks):", "",
+              "| mu | states | median | 95 % of abs |", "|---|---|---|---|"]
+    for lo, hi in zip(bins[:-1], bins[1:], strict=True):
+        sel = (mu >= lo) & (mu < hi)
+        if sel.any():
+            lines.append(f"| {lo:.1f}-{hi:.1f} | {int(sel.sum())} | "
+                         f"{100 * np.median(err[sel]):+.1f} % | "
+                         f"{100 * np.percentile(np.abs(err[sel]), 95):.1f} % |")
+    (out / "rotor_check.md").write_text("\n".join(lines) + "\n")
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(7, 4.2))
+        for t, c in results.items():
+            ax.scatter(c.mu, 100 * c.thrust_error, s=6, label=t)
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_xlabel("advance ratio mu")
+        ax.set_ylabel("blade-element / closed-form thrust - 1 (%)")
+        ax.set_title("closed-form rotor against blade element (real aerofoil)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(out / "rotor_check.png", dpi=110)
+        plt.close(fig)
+    except ImportError:
+        pass
+    print(f"wrote {out / 'rotor_check.md'} ({time.perf_counter() - t0:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
