@@ -212,3 +212,10 @@ def test_new_switches_reject_non_bools():
         ModelOptions(gyroscopic="no")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="flapping_axes"):
         ModelOptions(flapping_axes="wind")  # type: ignore[arg-type]
+
+
+def test_numbers_must_be_numbers() -> None:
+    from alsr_gym.params import MassParams
+
+    with pytest.raises(ValueError, match="MassParams.mass must be a number"):
+        MassParams(mass="300", ixx=20.0, iyy=100.0, izz=100.0, ixz=0.0)  # type: ignore[arg-type]
