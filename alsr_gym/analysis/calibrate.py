@@ -349,13 +349,16 @@ class _Objective:
             ]
             if not tr.success:
                 res[-5:] = [r + 50.0 for r in res[-5:]]
-        tr53 = (
-            trims[1]
-            if abs(TABLE1[1].airspeed - TABLE2_AIRSPEED) < 1e-9
-            else trim(p, TABLE2_AIRSPEED)
-        )
+        # one linearisation per trim serves Table 2 (53 m/s is Table 1's middle row) and
+        # Tables 4-6
+        lins = [linearize(tr.x, tr.u, p) for tr in trims]
+        if abs(TABLE1[1].airspeed - TABLE2_AIRSPEED) < 1e-9:
+            lin53 = lins[1]
+        else:
+            tr53 = trim(p, TABLE2_AIRSPEED)
+            lin53 = linearize(tr53.x, tr53.u, p)
         try:
-            ma = modes(linearize(tr53.x, tr53.u, p))
+            ma = modes(lin53)
             signs = []
             for m in MODE_NAMES:
                 target = TABLE2[m]
@@ -374,8 +377,8 @@ class _Objective:
             res += [1e3] * (3 * len(MODE_NAMES))
         # Tables 4-6 and the elevator, from the linearisation at each trim
         elevator = 0.0
-        for tr, crow in zip(trims, CONTROL_TABLE, strict=True):
-            ce = control_effectiveness(linearize(tr.x, tr.u, p))
+        for lin, crow in zip(lins, CONTROL_TABLE, strict=True):
+            ce = control_effectiveness(lin)
             for key, target in (
                 ("dp/dA1", crow.dp_da1),
                 ("dq/dB1", crow.dq_db1),

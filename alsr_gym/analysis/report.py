@@ -71,9 +71,9 @@ def _fmt(v: float, nd: int = 4) -> str:
 
 def compute(params: AircraftParams) -> dict[str, Any]:
     """Every number of the report, as plain Python data."""
+    trims = [trim(params, row.airspeed).raise_if_failed() for row in TABLE1]
     t1 = []
-    for row in TABLE1:
-        tr = trim(params, row.airspeed).raise_if_failed()
+    for row, tr in zip(TABLE1, trims, strict=True):
         t1.append(
             {
                 "airspeed": row.airspeed,
@@ -127,7 +127,6 @@ def compute(params: AircraftParams) -> dict[str, Any]:
     sw: dict[str, Any] = {"airspeed": [p.airspeed for p in sweep]}
     for name in MODE_NAMES:
         sw[name] = [[p.modes[name].eigenvalue.real, p.modes[name].eigenvalue.imag] for p in sweep]
-    trims = [trim(params, row.airspeed).raise_if_failed() for row in TABLE1]
     ce = {
         f"{row.airspeed:.2f}": control_effectiveness(linearize(t.x, t.u, params))
         for row, t in zip(TABLE1, trims, strict=True)
