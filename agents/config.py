@@ -87,6 +87,23 @@ class PPOConfig:
                 f"({self.n_envs} * {self.n_steps})"
             )
 
+    def ppo_kwargs(self) -> dict[str, Any]:
+        """The keyword arguments of SB3's ``PPO`` that this config sets (one place for
+        training and for rebuilding a model from a checkpoint)."""
+        return {
+            "n_steps": self.n_steps,
+            "batch_size": self.batch_size,
+            "n_epochs": self.n_epochs,
+            "learning_rate": self.learning_rate,
+            "gamma": self.gamma,
+            "gae_lambda": self.gae_lambda,
+            "clip_range": self.clip_range,
+            "ent_coef": self.ent_coef,
+            "vf_coef": self.vf_coef,
+            "max_grad_norm": self.max_grad_norm,
+            "policy_kwargs": {"net_arch": list(self.net_arch), "log_std_init": self.log_std_init},
+        }
+
     def to_dict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)
         d["net_arch"] = list(self.net_arch)

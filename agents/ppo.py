@@ -258,21 +258,11 @@ def train(
     model = PPO(
         "MlpPolicy",
         venv,
-        n_steps=config.n_steps,
-        batch_size=config.batch_size,
-        n_epochs=config.n_epochs,
-        learning_rate=config.learning_rate,
-        gamma=config.gamma,
-        gae_lambda=config.gae_lambda,
-        clip_range=config.clip_range,
-        ent_coef=config.ent_coef,
-        vf_coef=config.vf_coef,
-        max_grad_norm=config.max_grad_norm,
         seed=seed,
         device="cpu",
         verbose=verbose,
         tensorboard_log=str(run_dir / "tb"),
-        policy_kwargs={"net_arch": list(config.net_arch), "log_std_init": config.log_std_init},
+        **config.ppo_kwargs(),
     )
     if ck is not None:
         sb3_state.apply_normalizer(sb3_state.normalizer(ck), venv)

@@ -254,19 +254,9 @@ def to_sb3(folder: str | Path, env: Any = None) -> Any:
     model = PPO(
         "MlpPolicy",
         env,
-        n_steps=cfg.n_steps,
-        batch_size=cfg.batch_size,
-        n_epochs=cfg.n_epochs,
-        learning_rate=cfg.learning_rate,
-        gamma=cfg.gamma,
-        gae_lambda=cfg.gae_lambda,
-        clip_range=cfg.clip_range,
-        ent_coef=cfg.ent_coef,
-        vf_coef=cfg.vf_coef,
-        max_grad_norm=cfg.max_grad_norm,
         device="cpu",
-        policy_kwargs={"net_arch": list(cfg.net_arch), "log_std_init": cfg.log_std_init},
         _init_setup_model=env is not None,
+        **cfg.ppo_kwargs(),
     )
     if env is None:  # as PPO.load does: spaces first, then the model
         model.observation_space, model.action_space = obs_space, act_space
