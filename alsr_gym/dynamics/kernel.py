@@ -408,12 +408,12 @@ def evaluate_core(
         diag[D.TEETER] = teeter
         diag[D.HUB_MX] = hub_mx
         diag[D.HUB_MY] = hub_my
-        # the angle from shaft axes to the frame the flapping was solved in (beta_h for
-        # the hub-wind frame, 0 otherwise), so the closed form can be re-run outside
-        diag[D.FLAP_FRAME_ANGLE] = math.atan2(sw, cw)
         diag[D.CONVERGED] = 1.0 if conv else 0.0
         diag[D.ITERATIONS] = iters
         if air_data:
+            # the angle from shaft axes to the frame the flapping was solved in (beta_h
+            # for the hub-wind frame, 0 otherwise), so the closed form can be re-run outside
+            diag[D.FLAP_FRAME_ANGLE] = math.atan2(sw, cw)
             # validity of the attached-flow closed form: stalled and reverse-flow disc
             # fractions and the largest blade angle of attack, in the frame it was solved
             g = pv[P.B1S_FACTOR] * nu
