@@ -26,7 +26,7 @@ P_TROPOPAUSE = P0 * (T_TROPOPAUSE / T0) ** (-G0 / (LAPSE * R_AIR))
 H_MAX = 20000.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def isa_scalar(altitude: float) -> tuple[float, float, float]:
     """Temperature (K), pressure (Pa) and density (kg/m^3) at a geometric altitude (m)."""
     h = min(max(altitude, -500.0), H_MAX)

@@ -97,14 +97,14 @@ class D(IntEnum):
 N_DIAG = len(D)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _cross(
     ax: float, ay: float, az: float, bx: float, by: float, bz: float
 ) -> tuple[float, float, float]:
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def dcm(phi: float, theta: float, psi: float) -> tuple[float, float, float, float, float,
                                                       float, float, float, float]:
     """Direction cosines body <- NED (3-2-1 Euler angles), row by row: c11 .. c33."""
@@ -116,7 +116,7 @@ def dcm(phi: float, theta: float, psi: float) -> tuple[float, float, float, floa
             cph * sth * cps + sph * sps, cph * sth * sps - sph * cps, cph * cth)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def air_velocity(u: float, v: float, w: float, c11: float, c12: float, c13: float, c21: float,
                  c22: float, c23: float, c31: float, c32: float, c33: float,
                  wind: np.ndarray) -> tuple[float, float, float]:
@@ -127,7 +127,7 @@ def air_velocity(u: float, v: float, w: float, c11: float, c12: float, c13: floa
             w - (c31 * wn + c32 * we + c33 * wd))
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def flow_angles(ua: float, va: float, wa: float, vair: float) -> tuple[float, float]:
     """Angle of attack and sideslip (rad) of the air-relative velocity."""
     alpha = math.atan2(wa, ua)
@@ -135,18 +135,34 @@ def flow_angles(ua: float, va: float, wa: float, vair: float) -> tuple[float, fl
     return alpha, beta
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
+def control_trig(u: np.ndarray, pv: np.ndarray) -> tuple[float, float, float, float, float,
+                                                        float]:
+    """Sine and cosine of the incidence each control surface adds: left and right
+    stabiliser halves (incidence minus elevon), then the fin (rudder).
+
+    They depend on the controls only, so an integrator that holds the controls over a
+    step computes them once (:func:`rk4_work`).
+    """
+    al = pv[P.HS_INC] - pv[P.TAU_E] * u[1]
+    ar = pv[P.HS_INC] - pv[P.TAU_E] * u[2]
+    af = -pv[P.TAU_R] * u[0]
+    return math.sin(al), math.cos(al), math.sin(ar), math.cos(ar), math.sin(af), math.cos(af)
+
+
+@nb.njit(cache=True, error_model="numpy")
 def _surface_xz(
-    rho: float, ut: float, wt: float, area: float, slope: float, alpha_add: float, cd0: float
+    rho: float, ut: float, wt: float, area: float, slope: float, sd: float, cd_: float,
+    cd0: float,
 ) -> tuple[float, float]:
-    """Force (x, z body) of a lifting surface in the body x-z plane."""
+    """Force (x, z body) of a lifting surface in the body x-z plane; ``sd``, ``cd_`` are
+    the sine and cosine of the incidence its control adds (:func:`control_trig`)."""
     v2 = ut * ut + wt * wt
     if v2 < 1e-12:
         return 0.0, 0.0
     vv = math.sqrt(v2)
-    # angle ae = atan2(wt, ut) + alpha_add, by the angle-sum formulas (no atan2)
+    # angle ae = atan2(wt, ut) + the control's incidence, by the angle-sum formulas (no atan2)
     s0, c0 = wt / vv, ut / vv
-    sd, cd_ = math.sin(alpha_add), math.cos(alpha_add)
     sa = s0 * cd_ + c0 * sd
     ca = c0 * cd_ - s0 * sd
     cl = slope * sa * ca
@@ -156,7 +172,7 @@ def _surface_xz(
     return qs * (cl * wt - cd * ut) / vv, qs * (-cl * ut - cd * wt) / vv
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def evaluate(
     x: np.ndarray,
     u: np.ndarray,
@@ -167,10 +183,10 @@ def evaluate(
     diag: np.ndarray,
 ) -> None:
     """State derivatives of one aircraft (see :func:`evaluate_core`)."""
-    evaluate_core(x, u, wind, pv, tab, xdot, diag, True)
+    evaluate_core(x, u, wind, pv, tab, xdot, diag, True, control_trig(u, pv))
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def evaluate_core(
     x: np.ndarray,
     u: np.ndarray,
@@ -179,7 +195,8 @@ def evaluate_core(
     tab: np.ndarray,
     xdot: np.ndarray,
     diag: np.ndarray,
-    air_data: bool,
+    diagnostics: bool,
+    trig: tuple[float, float, float, float, float, float],
 ) -> None:
     """State derivatives of one aircraft.
 
@@ -200,15 +217,17 @@ def evaluate_core(
         Output: dx/dt.
     diag : ndarray, shape (N_DIAG,)
         Output: diagnostics indexed by :class:`D`.
-    air_data : bool
-        Also write the airspeed, alpha and beta diagnostics (skipped inside RK4).
+    diagnostics : bool
+        Write ``diag`` (skipped inside RK4, whose stages read only ``xdot``).
+    trig : tuple of 6 floats
+        :func:`control_trig` of ``u``.
     """
     ub, vb, wb = x[0], x[1], x[2]
     p, q, r = x[3], x[4], x[5]
     ze = x[8]
     phi, th, psi = x[9], x[10], x[11]
     om = x[12]
-    d_rud, d_el, d_er, t_prop, th0, a1c, b1c = u[0], u[1], u[2], u[3], u[4], u[5], u[6]
+    t_prop, th0, a1c, b1c = u[3], u[4], u[5], u[6]
 
     sph, cph = math.sin(phi), math.cos(phi)
     sth, cth = math.sin(th), math.cos(th)
@@ -230,18 +249,17 @@ def evaluate_core(
 
     # horizontal stabiliser, two halves, each with its elevon (+ TE up = nose up)
     xh, zh = pv[P.HS_X], pv[P.HS_Z]
-    base = pv[P.HS_INC]
     ye = pv[P.ELEVON_ARM]
     # each half at (x_h, +-y_e, z_h) sees (u, v, w) + omega x r; the p y and r y parts
     # (tail roll damping, differential drag) only with the tail_rate_velocity option
     yrate = pv[P.TAIL_RATES]
     for side in range(2):
-        de = d_el if side == 0 else d_er
         yy = -ye if side == 0 else ye
         ut = ua + q * zh - yrate * r * yy
         wt = wa - q * xh + yrate * p * yy
         sfx, sfz = _surface_xz(
-            rho, ut, wt, 0.5 * pv[P.HS_AREA], pv[P.HS_SLOPE], base - pv[P.TAU_E] * de, pv[P.HS_CD0]
+            rho, ut, wt, 0.5 * pv[P.HS_AREA], pv[P.HS_SLOPE], trig[2 * side],
+            trig[2 * side + 1], pv[P.HS_CD0],
         )
         fx += sfx
         fz += sfz
@@ -255,7 +273,7 @@ def evaluate_core(
     ut = ua + q * zv
     vt = va + r * xv - p * zv
     sfx, sfy_neg = _surface_xz(
-        rho, ut, -vt, pv[P.VS_AREA], pv[P.VS_SLOPE], -pv[P.TAU_R] * d_rud, 0.0
+        rho, ut, -vt, pv[P.VS_AREA], pv[P.VS_SLOPE], trig[4], trig[5], 0.0
     )
     sfy = -sfy_neg
     fx += sfx
@@ -290,14 +308,14 @@ def evaluate_core(
     else:
         cbh, sbh = 1.0, 0.0
     omdot = 0.0
-    for k in range(N_DIAG):
-        diag[k] = 0.0
+    if diagnostics:
+        for k in range(N_DIAG):
+            diag[k] = 0.0
     if om >= pv[P.OMEGA_MIN]:
         tip = om * rr
         mu = u_plane / tip
         lam_s = w_s / tip
         mu_c = min(mu, pv[P.MU_MAX])
-        diag[D.MU_CLIPPED] = 1.0 if mu > pv[P.MU_MAX] else 0.0
         a_disk = pv[P.A_DISK]
         sigma = pv[P.SIGMA]
         ct_fixed = np.nan
@@ -361,7 +379,8 @@ def evaluate_core(
             b1f += dirn * db1
             nu += dnu
             lam += dlam
-            diag[D.STALL_CLAMPED] = 1.0 if clamp else 0.0
+            if diagnostics:
+                diag[D.STALL_CLAMPED] = 1.0 if clamp else 0.0
         # disc tilt back in shaft axes
         a1s = a1f * cw + b1f * sw
         b1s = -a1f * sw + b1f * cw
@@ -389,7 +408,8 @@ def evaluate_core(
             hub_my = k_hub * b1s * excess
             a1s -= a1s * excess
             b1s -= b1s * excess
-            diag[D.AT_STOP] = 1.0
+            if diagnostics:
+                diag[D.AT_STOP] = 1.0
         dd = a1s + i_m
         sd, cd = math.sin(dd), math.cos(dd)
         sb, cb = math.sin(b1s), math.cos(b1s)
@@ -414,27 +434,28 @@ def evaluate_core(
             mx -= gx
             my -= gy
             mz -= gz
-        diag[D.MU] = mu
-        diag[D.LAMBDA_S] = lam_s
-        diag[D.CT_SIGMA] = ct_s
-        diag[D.CH_SIGMA] = ch_s
-        diag[D.CQ_SIGMA] = cq_s
-        diag[D.CY_SIGMA] = cy_s
-        diag[D.A1S] = a1s
-        diag[D.B1S] = b1s
-        diag[D.NU] = nu
-        diag[D.LAMBDA_TPP] = lam
-        diag[D.THRUST] = thrust
-        diag[D.H_FORCE] = hforce
-        diag[D.SIDE_FORCE] = yforce
-        diag[D.TORQUE] = torque
-        diag[D.HEIGHT_RATIO] = hgt
-        diag[D.TEETER] = teeter
-        diag[D.HUB_MX] = hub_mx
-        diag[D.HUB_MY] = hub_my
-        diag[D.CONVERGED] = 1.0 if conv else 0.0
-        diag[D.ITERATIONS] = iters
-        if air_data:
+        if diagnostics:
+            diag[D.MU_CLIPPED] = 1.0 if mu > pv[P.MU_MAX] else 0.0
+            diag[D.MU] = mu
+            diag[D.LAMBDA_S] = lam_s
+            diag[D.CT_SIGMA] = ct_s
+            diag[D.CH_SIGMA] = ch_s
+            diag[D.CQ_SIGMA] = cq_s
+            diag[D.CY_SIGMA] = cy_s
+            diag[D.A1S] = a1s
+            diag[D.B1S] = b1s
+            diag[D.NU] = nu
+            diag[D.LAMBDA_TPP] = lam
+            diag[D.THRUST] = thrust
+            diag[D.H_FORCE] = hforce
+            diag[D.SIDE_FORCE] = yforce
+            diag[D.TORQUE] = torque
+            diag[D.HEIGHT_RATIO] = hgt
+            diag[D.TEETER] = teeter
+            diag[D.HUB_MX] = hub_mx
+            diag[D.HUB_MY] = hub_my
+            diag[D.CONVERGED] = 1.0 if conv else 0.0
+            diag[D.ITERATIONS] = iters
             # the angle from shaft axes to the frame the flapping was solved in (beta_h
             # for the hub-wind frame, 0 otherwise), so the closed form can be re-run outside
             diag[D.FLAP_FRAME_ANGLE] = math.atan2(sw, cw)
@@ -447,7 +468,7 @@ def evaluate_core(
             diag[D.STALLED_FRACTION] = sf
             diag[D.REVERSE_FRACTION] = rf
             diag[D.ALPHA_MAX] = am
-    else:
+    elif diagnostics:
         diag[D.STALLED] = 1.0
         diag[D.CONVERGED] = 1.0
         diag[D.STALLED_FRACTION] = 1.0
@@ -487,16 +508,16 @@ def evaluate_core(
     xdot[11] = qsr / cth_s
     xdot[12] = omdot
 
-    diag[D.RHO] = rho
-    diag[D.AIRSPEED] = vair
-    if air_data:
+    if diagnostics:
+        diag[D.RHO] = rho
+        diag[D.AIRSPEED] = vair
         diag[D.ALPHA], diag[D.BETA] = flow_angles(ua, va, wa, vair)
-    diag[D.FX] = fx
-    diag[D.FY] = fy
-    diag[D.FZ] = fz
-    diag[D.MX] = mx
-    diag[D.MY] = my
-    diag[D.MZ] = mz
+        diag[D.FX] = fx
+        diag[D.FY] = fy
+        diag[D.FZ] = fz
+        diag[D.MX] = mx
+        diag[D.MY] = my
+        diag[D.MZ] = mz
 
 
 VALIDITY = (D.MU, D.CT_SIGMA, D.STALLED_FRACTION, D.REVERSE_FRACTION, D.ALPHA_MAX)
@@ -504,7 +525,7 @@ VALIDITY = (D.MU, D.CT_SIGMA, D.STALLED_FRACTION, D.REVERSE_FRACTION, D.ALPHA_MA
 _VALIDITY_IDX = np.array([int(d) for d in VALIDITY], dtype=np.int64)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def validity_one(
     x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, tab: np.ndarray,
     work: np.ndarray, out: np.ndarray,
@@ -515,12 +536,12 @@ def validity_one(
     """
     xdot = work[:13]
     diag = work[13 : 13 + N_DIAG]
-    evaluate_core(x, u, wind, pv, tab, xdot, diag, True)
+    evaluate_core(x, u, wind, pv, tab, xdot, diag, True, control_trig(u, pv))
     for k in range(_VALIDITY_IDX.size):
         out[k] = diag[_VALIDITY_IDX[k]]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def outputs_one(
     x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, y: np.ndarray
 ) -> None:
@@ -546,7 +567,7 @@ def outputs_one(
     y[12] = x[12]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def derivatives_batch(
     x: np.ndarray,
     u: np.ndarray,
@@ -561,7 +582,7 @@ def derivatives_batch(
         evaluate(x[i], u[i], wind[i], pv, tab, xdot[i], diag[i])
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, error_model="numpy")
 def derivatives_batch_parallel(
     x: np.ndarray,
     u: np.ndarray,
@@ -576,7 +597,7 @@ def derivatives_batch_parallel(
         evaluate(x[i], u[i], wind[i], pv, tab, xdot[i], diag[i])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def rk4_work(
     x: np.ndarray,
     u: np.ndarray,
@@ -598,17 +619,18 @@ def rk4_work(
     dg = work[65 : 65 + N_DIAG]
     for j in range(13):
         out[j] = x[j]
+    trig = control_trig(u, pv)
     for _ in range(substeps):
-        evaluate_core(out, u, wind, pv, tab, k1, dg, False)
+        evaluate_core(out, u, wind, pv, tab, k1, dg, False, trig)
         for j in range(13):
             tmp[j] = out[j] + 0.5 * h * k1[j]
-        evaluate_core(tmp, u, wind, pv, tab, k2, dg, False)
+        evaluate_core(tmp, u, wind, pv, tab, k2, dg, False, trig)
         for j in range(13):
             tmp[j] = out[j] + 0.5 * h * k2[j]
-        evaluate_core(tmp, u, wind, pv, tab, k3, dg, False)
+        evaluate_core(tmp, u, wind, pv, tab, k3, dg, False, trig)
         for j in range(13):
             tmp[j] = out[j] + h * k3[j]
-        evaluate_core(tmp, u, wind, pv, tab, k4, dg, False)
+        evaluate_core(tmp, u, wind, pv, tab, k4, dg, False, trig)
         for j in range(13):
             out[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
 
@@ -616,7 +638,7 @@ def rk4_work(
 RK4_WORK = 65 + N_DIAG
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def rk4_one(
     x: np.ndarray,
     u: np.ndarray,
@@ -634,7 +656,7 @@ def rk4_one(
     rk4_work(x, u, wind, pv, tab, dt, substeps, out, np.empty(RK4_WORK))
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def rk4_batch(
     x: np.ndarray,
     u: np.ndarray,
@@ -650,7 +672,7 @@ def rk4_batch(
         rk4_one(x[i], u[i], wind[i], pv, tab, dt, substeps, out[i])
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, error_model="numpy")
 def rk4_batch_parallel(
     x: np.ndarray,
     u: np.ndarray,

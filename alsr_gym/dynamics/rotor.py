@@ -37,7 +37,7 @@ _NEWTON_MAX_ITER = 60
 _NEWTON_MAX_STEP = 0.05
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def ground_effect_factor(height_ratio: float, mu: float, nu: float) -> float:
     """Induced-velocity factor in ground effect (Cheeseman & Bennett 1955, ARC R&M 3021).
 
@@ -58,7 +58,7 @@ def ground_effect_factor(height_ratio: float, mu: float, nu: float) -> float:
 GROUND_EFFECT_CEILING = 4.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _solve_inflow(
     nu: float,
     l0: float,
@@ -110,7 +110,7 @@ def _solve_inflow(
     return nu, it, converged
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def rotor_closed_form(
     mu: float,
     lam_s: float,
@@ -234,7 +234,7 @@ _GRID_SIN = np.sin(_GRID_PSI)
 _GRID_COS = np.cos(_GRID_PSI)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def blade_flow_state(
     mu: float,
     lam: float,

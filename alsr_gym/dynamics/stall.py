@@ -84,7 +84,7 @@ def flatten(corrections: np.ndarray) -> np.ndarray:
     return flat
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _axis(tab: np.ndarray, k: int, value: float) -> tuple[int, float, bool]:
     n = int(tab[3 * k])
     first, step = tab[3 * k + 1], tab[3 * k + 2]
@@ -98,7 +98,7 @@ def _axis(tab: np.ndarray, k: int, value: float) -> tuple[int, float, bool]:
     return i, s - i, clamped
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def stall_correction(
     tab: np.ndarray, mu: float, lam_x: float, theta0: float
 ) -> tuple[float, float, float, float, float, float, float, float, bool]:

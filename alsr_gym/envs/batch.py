@@ -366,7 +366,7 @@ class AutogyroBatch:
         self.keys = np.zeros(n, dtype=np.uint64)
         self.pv = np.tile(self.sim_params.packed, (n, 1))
         self.obs = np.zeros((n, N_OBS))
-        self.scratch = np.zeros((n, core.SCRATCH))
+        self.scratch = np.zeros((core.SCRATCH_ROWS, core.SCRATCH))
         self.reward = np.zeros(n)
         self.terms = np.zeros((n, N_TERMS))
         self.terminated = np.zeros(n, dtype=np.bool_)
@@ -534,6 +534,48 @@ class AutogyroBatch:
             self.success,
             self.scratch,
         )
+
+    def step_out(
+        self, actions: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`step`, returning fresh arrays (obs, reward, terminated, truncated, state,
+        success) that the core's threads fill as they step (no copies afterwards)."""
+        if self._all_controls:
+            full = np.ascontiguousarray(actions.reshape(self.n, 7))
+        else:
+            full = self._full_action
+            full[:, self.action_idx] = actions.reshape(self.n, -1)
+        n = self.n
+        out = (
+            np.empty_like(self.obs),
+            np.empty(n),
+            np.empty(n, dtype=np.bool_),
+            np.empty(n, dtype=np.bool_),
+            np.empty_like(self.x),
+            np.empty(n, dtype=np.bool_),
+        )
+        fn = core.step_batch_out_parallel if n >= PARALLEL_THRESHOLD else core.step_batch_out
+        fn(
+            full,
+            self.x,
+            self.act,
+            self.ep,
+            self.mem,
+            self.keys,
+            self.pv,
+            self.stall_table,
+            self.cfg,
+            self.obs,
+            self.reward,
+            self.terms,
+            self.terminated,
+            self.reason,
+            self.success,
+            self.scratch,
+            -1 if self.max_steps is None else int(self.max_steps),
+            out,
+        )
+        return out
 
     def truncated(self) -> np.ndarray:
         if self.max_steps is None:

@@ -44,9 +44,12 @@ N_OBS_Y = 13
 N_OBS = N_OBS_Y + 7 + N_FEATURES
 N_TERMS = MAX_TERMS
 OBS_CLIP = 10.0
-SCRATCH_DCM = 23  # direction cosines of the current state (kept up to date)
+# per-thread scratch (a row per thread: temporaries only, so it stays in cache)
+SCRATCH_DCM = 23  # direction cosines of the current state
 SCRATCH_OBS = 32
 SCRATCH = SCRATCH_OBS + RK4_WORK
+SCRATCH_ROWS: int = nb.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]
+"""Rows of the scratch array: one per thread the threaded step can run on."""
 _GOOD_A, _GOOD_B = int(GOOD_ENDINGS[0]), int(GOOD_ENDINGS[1])
 # wheels below the c.g.: ground contact for the tasks that do not judge it themselves
 WHEEL_HEIGHT = 0.6
@@ -68,7 +71,7 @@ _RADAR_BIAS = sensors.RADAR.bias_std
 _RADAR_BIAS_STEP = 1 << 40
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _turbulence_step(ep: np.ndarray, mem: np.ndarray, key: np.uint64, step: int) -> None:
     o = E.DRYDEN
     t = M.TURB
@@ -84,7 +87,7 @@ def _turbulence_step(ep: np.ndarray, mem: np.ndarray, key: np.uint64, step: int)
         mem[j + 1] = ep[k + 2] * x1 + ep[k + 3] * x2 + ep[k + 5] * e1 + ep[k + 6] * e2
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _wind(x: np.ndarray, ep: np.ndarray, mem: np.ndarray, out: np.ndarray, cbn: np.ndarray
           ) -> None:
     """NED wind: steady + 1-cosine gust + Dryden (body axes rotated to NED)."""
@@ -117,7 +120,7 @@ DIVERGED_RATE = 50.0
 DIVERGED_OMEGA = 5.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _unphysical(x: np.ndarray, omega_nom: float) -> bool:
     v2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
     return (
@@ -130,7 +133,7 @@ def _unphysical(x: np.ndarray, omega_nom: float) -> bool:
     )
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _envelope(x: np.ndarray, vair: float, alpha: float, omega_nom: float) -> int:
     if x[12] < 0.5 * omega_nom:
         return Reason.ROTOR_SPEED_LOSS
@@ -149,7 +152,7 @@ def _envelope(x: np.ndarray, vair: float, alpha: float, omega_nom: float) -> int
     return Reason.NONE
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _step_one(
     i: int,
     action: np.ndarray,
@@ -167,7 +170,7 @@ def _step_one(
     terminated: np.ndarray,
     reason: np.ndarray,
     success: np.ndarray,
-    scratch: np.ndarray,
+    work: np.ndarray,
 ) -> None:
     dt = cfg[Cfg.DT]
     nsub = int(cfg[Cfg.SUBSTEPS])
@@ -176,11 +179,11 @@ def _step_one(
     step = int(mem[i, M.STEP])
     # 1. action -> commands -> actuators
     du2 = 0.0
-    work = scratch[i]
     u = work[0:7]
     wind = work[7:10]
     xn = work[10:23]
     cbn = work[SCRATCH_DCM : SCRATCH_DCM + 9]
+    _set_dcm(x[i], cbn)
     for j in range(7):
         a = min(max(action[i, j], -1.0), 1.0) if cfg[Cfg.MASK + j] > 0.5 else 0.0
         if delta:
@@ -261,7 +264,7 @@ def _step_one(
     observe(i, x, act, ep, mem, keys, cfg, obs, cbn, work[SCRATCH_OBS:])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def observe(
     i: int,
     x: np.ndarray,
@@ -331,7 +334,7 @@ def observe(
         o[j] = min(max(o[j], -OBS_CLIP), OBS_CLIP)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def step_batch(
     action: np.ndarray,
     x: np.ndarray,
@@ -350,7 +353,8 @@ def step_batch(
     success: np.ndarray,
     scratch: np.ndarray,
 ) -> None:
-    """Step every env (serial loop)."""
+    """Step every env (serial loop; scratch row 0)."""
+    work = scratch[0]
     for i in range(x.shape[0]):
         _step_one(
             i,
@@ -369,11 +373,11 @@ def step_batch(
             terminated,
             reason,
             success,
-            scratch,
+            work,
         )
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, error_model="numpy")
 def step_batch_parallel(
     action: np.ndarray,
     x: np.ndarray,
@@ -392,30 +396,127 @@ def step_batch_parallel(
     success: np.ndarray,
     scratch: np.ndarray,
 ) -> None:
-    """Step every env (threaded loop over the same per-env step)."""
-    for i in nb.prange(x.shape[0]):
-        _step_one(
-            i,
-            action,
-            x,
-            act,
-            ep,
-            mem,
-            keys,
-            pv,
-            tab,
-            cfg,
-            obs,
-            reward,
-            terms,
-            terminated,
-            reason,
-            success,
-            scratch,
-        )
+    """Step every env (threaded loop over the same per-env step): the envs in one
+    contiguous block per scratch row, each block on one thread."""
+    n, rows = x.shape[0], scratch.shape[0]
+    for b in nb.prange(rows):
+        work = scratch[b]
+        for i in range(b * n // rows, (b + 1) * n // rows):
+            _step_one(
+                i,
+                action,
+                x,
+                act,
+                ep,
+                mem,
+                keys,
+                pv,
+                tab,
+                cfg,
+                obs,
+                reward,
+                terms,
+                terminated,
+                reason,
+                success,
+                work,
+            )
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
+def _step_block_out(
+    lo: int,
+    hi: int,
+    work: np.ndarray,
+    action: np.ndarray,
+    x: np.ndarray,
+    act: np.ndarray,
+    ep: np.ndarray,
+    mem: np.ndarray,
+    keys: np.ndarray,
+    pv: np.ndarray,
+    tab: np.ndarray,
+    cfg: np.ndarray,
+    obs: np.ndarray,
+    reward: np.ndarray,
+    terms: np.ndarray,
+    terminated: np.ndarray,
+    reason: np.ndarray,
+    success: np.ndarray,
+    max_steps: int,
+    out: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+) -> None:
+    """Step envs lo..hi-1 and write what a vector env returns into the fresh arrays
+    ``out`` = (obs, reward, terminated, truncated, state, success), row by row while the
+    row is in this thread's cache. ``max_steps`` < 0: no time limit."""
+    o_obs, o_rew, o_term, o_trunc, o_x, o_succ = out
+    for i in range(lo, hi):
+        _step_one(i, action, x, act, ep, mem, keys, pv, tab, cfg, obs, reward, terms,
+                  terminated, reason, success, work)
+        o_obs[i, :] = obs[i, :]
+        o_x[i, :] = x[i, :]
+        o_rew[i] = reward[i]
+        o_term[i] = terminated[i]
+        o_trunc[i] = max_steps >= 0 and mem[i, M.STEP] >= max_steps and not terminated[i]
+        o_succ[i] = success[i]
+
+
+@nb.njit(cache=True, error_model="numpy")
+def step_batch_out(
+    action: np.ndarray,
+    x: np.ndarray,
+    act: np.ndarray,
+    ep: np.ndarray,
+    mem: np.ndarray,
+    keys: np.ndarray,
+    pv: np.ndarray,
+    tab: np.ndarray,
+    cfg: np.ndarray,
+    obs: np.ndarray,
+    reward: np.ndarray,
+    terms: np.ndarray,
+    terminated: np.ndarray,
+    reason: np.ndarray,
+    success: np.ndarray,
+    scratch: np.ndarray,
+    max_steps: int,
+    out: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+) -> None:
+    """:func:`step_batch` that also fills a vector env's return arrays (serial)."""
+    _step_block_out(0, x.shape[0], scratch[0], action, x, act, ep, mem, keys, pv, tab, cfg,
+                    obs, reward, terms, terminated, reason, success, max_steps, out)
+
+
+@nb.njit(cache=True, parallel=True, error_model="numpy")
+def step_batch_out_parallel(
+    action: np.ndarray,
+    x: np.ndarray,
+    act: np.ndarray,
+    ep: np.ndarray,
+    mem: np.ndarray,
+    keys: np.ndarray,
+    pv: np.ndarray,
+    tab: np.ndarray,
+    cfg: np.ndarray,
+    obs: np.ndarray,
+    reward: np.ndarray,
+    terms: np.ndarray,
+    terminated: np.ndarray,
+    reason: np.ndarray,
+    success: np.ndarray,
+    scratch: np.ndarray,
+    max_steps: int,
+    out: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+) -> None:
+    """:func:`step_batch_out`, one contiguous block of envs per scratch row and thread."""
+    n, rows = x.shape[0], scratch.shape[0]
+    for b in nb.prange(rows):
+        _step_block_out(b * n // rows, (b + 1) * n // rows, scratch[b], action, x, act, ep,
+                        mem, keys, pv, tab, cfg, obs, reward, terms, terminated, reason,
+                        success, max_steps, out)
+
+
+@nb.njit(cache=True, error_model="numpy")
 def observe_batch(
     idx: np.ndarray,
     x: np.ndarray,
@@ -430,6 +531,6 @@ def observe_batch(
     """Observations of the envs listed in ``idx`` (after a reset)."""
     for k in range(idx.shape[0]):
         i = idx[k]
-        cbn = scratch[i, SCRATCH_DCM : SCRATCH_DCM + 9]
+        cbn = scratch[0, SCRATCH_DCM : SCRATCH_DCM + 9]
         _set_dcm(x[i], cbn)
-        observe(i, x, act, ep, mem, keys, cfg, obs, cbn, scratch[i, SCRATCH_OBS:])
+        observe(i, x, act, ep, mem, keys, cfg, obs, cbn, scratch[0, SCRATCH_OBS:])

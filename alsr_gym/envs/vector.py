@@ -69,16 +69,15 @@ class AutogyroVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         b = self.batch
         a = b.check_actions(actions, single=False)
-        b.step(a)
-        reward = b.reward.copy()
-        terminated = b.terminated.copy()
-        truncated = b.truncated()
+        obs, reward, terminated, truncated, state, success = b.step_out(a)
         for i in np.flatnonzero(self._autoreset):
             b.reset_env(int(i))
+            obs[i], state[i], success[i] = b.obs[i], b.x[i], b.success[i]
             reward[i] = 0.0
             terminated[i] = truncated[i] = False
         self._autoreset = terminated | truncated
-        return b.obs.copy(), reward, terminated, truncated, self._info()
+        info = {"state": state, "success": success, "reason": _REASONS[b.reason]}
+        return obs, reward, terminated, truncated, info
 
     def _info(self) -> dict[str, Any]:
         b = self.batch

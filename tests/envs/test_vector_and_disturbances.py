@@ -47,6 +47,37 @@ def test_vector_env_equals_single_envs(env_id: str) -> None:
     assert ends >= 2 * N
 
 
+def test_threaded_vector_step_equals_the_serial_one(monkeypatch: pytest.MonkeyPatch) -> None:
+    """N above the threading threshold (and not a multiple of the thread count): the
+    threaded core, one block of envs per thread, returns what the serial loop returns,
+    and the arrays a step returns are the caller's (later steps do not write them)."""
+    from alsr_gym.envs import batch
+
+    n = batch.PARALLEL_THRESHOLD + 37
+    kw = {"turbulence": "moderate", "max_episode_steps": 40}
+    acts = np.random.default_rng(3).uniform(-1, 1, (90, n, 7)).astype(np.float32)
+
+    def run() -> list[tuple[np.ndarray, ...]]:
+        venv = gym.make_vec("ALSR/Recovery-v1", num_envs=n, **kw)
+        venv.reset(seed=7)
+        out = []
+        for a in acts:
+            o, r, te, tr, info = venv.step(a)
+            out.append((o, r, te, tr, info["state"], info["success"], info["reason"]))
+        return out
+
+    threaded = run()
+    kept = [tuple(np.copy(v) for v in step) for step in threaded]
+    monkeypatch.setattr(batch, "PARALLEL_THRESHOLD", 10**9)
+    serial = run()
+    ends = 0
+    for t, k, s in zip(threaded, kept, serial, strict=True):
+        for a, b, c in zip(t, k, s, strict=True):
+            assert np.array_equal(a, b) and np.array_equal(a, c)
+        ends += int(t[2].sum() + t[3].sum())
+    assert ends >= n  # every env ended at least once (autoreset exercised)
+
+
 def test_sb3_vecenv_equals_single_envs() -> None:
     pytest.importorskip("stable_baselines3")
     from alsr_gym.envs.sb3 import AutogyroSB3VecEnv

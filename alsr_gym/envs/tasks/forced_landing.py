@@ -51,7 +51,7 @@ TD_PITCH = M.TASK + 4
 TD_BANK = M.TASK + 5
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def step_terms(
     x: np.ndarray, du2: float, vair: float, ep: np.ndarray, mem: np.ndarray, cfg: np.ndarray,
     t: np.ndarray, cbn: np.ndarray,
@@ -91,7 +91,7 @@ def step_terms(
     return Reason.NONE, False
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def features(y: np.ndarray, ep: np.ndarray, cfg: np.ndarray, out: np.ndarray) -> None:
     """The task features (physical values, see :data:`FEATURES`) from the measured y."""
     dx = ep[E.MARK_X] - y[9]

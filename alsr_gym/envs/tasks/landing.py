@@ -48,7 +48,7 @@ REASONS = (*GROUND_CONTACT, Reason.ROTOR_SPEED_LOSS, Reason.ROTOR_OVERSPEED,
            Reason.ENVELOPE_EXIT, Reason.DIVERGED)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def touchdown(
     x: np.ndarray, vn: float, ve: float, vd: float, dist: float, mem: np.ndarray,
     max_distance: float, td_sink: int, td_dist: int, td_gspeed: int,
@@ -79,7 +79,7 @@ def touchdown(
     )
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def step_terms(
     x: np.ndarray, du2: float, vair: float, ep: np.ndarray, mem: np.ndarray, cfg: np.ndarray,
     t: np.ndarray, cbn: np.ndarray,
@@ -113,7 +113,7 @@ def step_terms(
     return Reason.NONE, False
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def features(y: np.ndarray, ep: np.ndarray, cfg: np.ndarray, out: np.ndarray) -> None:
     """The task features (physical values, see :data:`FEATURES`) from the measured y."""
     out[0] = ep[E.MARK_X] - y[9]

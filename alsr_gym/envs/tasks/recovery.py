@@ -29,7 +29,7 @@ CALM_TIME = M.TASK + 0  # s of steady flight so far
 RECOVER_TIME = M.TASK + 1  # episode time at recovery
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def step_terms(
     x: np.ndarray, du2: float, vair: float, ep: np.ndarray, mem: np.ndarray, cfg: np.ndarray,
     t: np.ndarray, cbn: np.ndarray,
@@ -65,7 +65,7 @@ def step_terms(
     return Reason.NONE, False
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def features(y: np.ndarray, ep: np.ndarray, cfg: np.ndarray, out: np.ndarray) -> None:
     """The task features (physical values, see :data:`FEATURES`) from the measured y."""
     out[0] = y[11] - ep[E.H0]

@@ -27,7 +27,7 @@ if sorted(u.task for u in UNITS) != list(range(len(UNITS))):
     raise RuntimeError("task ids must be 0, 1, ... in registration order")
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def step_terms(
     task: int, x: np.ndarray, du2: float, vair: float, ep: np.ndarray, mem: np.ndarray,
     cfg: np.ndarray, t: np.ndarray, cbn: np.ndarray,
@@ -42,7 +42,7 @@ def step_terms(
     return forced_landing.step_terms(x, du2, vair, ep, mem, cfg, t, cbn)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def features(task: int, y: np.ndarray, ep: np.ndarray, cfg: np.ndarray, out: np.ndarray) -> None:
     """The task's observation features, physical values (see each unit's ``features``)."""
     if task == stabilize.ID:

@@ -29,7 +29,7 @@ CALM_TIME = M.TASK + 0  # s the errors have been inside their bounds
 SQ_ERR = M.TASK + 1  # sum of the squared normalised errors (for the rms metric)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def step_terms(
     x: np.ndarray, du2: float, vair: float, ep: np.ndarray, mem: np.ndarray, cfg: np.ndarray,
     t: np.ndarray, cbn: np.ndarray,
@@ -58,7 +58,7 @@ def step_terms(
     return Reason.NONE, mem[CALM_TIME] >= CALM_HOLD - 1e-9
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def features(y: np.ndarray, ep: np.ndarray, cfg: np.ndarray, out: np.ndarray) -> None:
     """The task features (physical values, see :data:`FEATURES`) from the measured y."""
     ref = E.X_REF
