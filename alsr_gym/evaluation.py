@@ -29,7 +29,7 @@ import gymnasium as gym
 import numpy as np
 
 from . import ENV_VERSION, env_id  # importing alsr_gym registers the ids
-from .envs import EVALUATION_LEVELS, evaluation_set
+from .envs import EVALUATION_LEVELS, EVALUATION_VERSION, evaluation_set
 
 
 class Controller(Protocol):
@@ -131,12 +131,16 @@ def evaluate(
     env_kwargs: dict[str, Any] | None = None,
     progress: Callable[[int, int], None] | None = None,
     version: str = ENV_VERSION,
+    set_version: str = EVALUATION_VERSION,
+    split: str | None = None,
 ) -> list[dict[str, Any]]:
     """Run ``controller`` on the first ``n_cases`` of a task's fixed set at one level,
-    on the env id of ``version`` (default the current one)."""
+    on the env id of ``version`` (default the current one). ``set_version`` and ``split``
+    pick the set (:func:`alsr_gym.envs.evaluation_set`: ``v0``, or ``v1`` with its
+    ``validation`` and ``test`` splits)."""
+    cases = evaluation_set(task, turbulence, n_cases, set_version, split)
     env = gym.make(env_id(task, version), **(env_kwargs or {}))
     out = []
-    cases = evaluation_set(task, turbulence, n_cases)
     for k, (seed, opts) in enumerate(cases):
         out.append(run_episode(env, controller, seed, opts))
         if progress is not None:

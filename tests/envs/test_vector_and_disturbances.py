@@ -159,4 +159,49 @@ def test_evaluation_sets_are_fixed() -> None:
     assert digest[:16] == PINNED_DIGEST
 
 
+def test_v1_splits_are_disjoint_reserved_and_fixed() -> None:
+    """v1's validation and test splits share no reset seed with each other (any task or
+    level), lie in the reserved range, in their own halves, and never change."""
+    from alsr_gym.envs import EVALUATION_SEEDS, SPLITS
+
+    lo, hi = EVALUATION_SEEDS
+    mid = (lo + hi) // 2
+    seen: dict[str, set[int]] = {split: set() for split in SPLITS}
+    for task in ("Stabilize", "Recovery", "Landing", "ForcedLanding"):
+        for level in ("light", "moderate"):
+            for split in SPLITS:
+                cases = evaluation_set(task, level, 1000, "v1", split)
+                seeds = [s for s, _ in cases]
+                assert len(set(seeds)) == 1000
+                assert all(o["turbulence"] == level for _, o in cases)
+                if split == "validation":
+                    assert lo <= min(seeds) and max(seeds) < mid
+                else:
+                    assert mid <= min(seeds) and max(seeds) < hi
+                seen[split].update(seeds)
+    assert not seen["validation"] & seen["test"]
+    digest = hashlib.sha256(
+        repr(evaluation_set("ForcedLanding", "moderate", 1000, "v1", "test")).encode()
+    ).hexdigest()
+    # pinned: changing the cases needs a new evaluation-set version
+    assert digest[:16] == PINNED_DIGEST_V1_TEST
+
+
+@pytest.mark.parametrize(
+    ("args", "match"),
+    [
+        (("Landing", "light", 5, "v1"), "needs split"),
+        (("Landing", "light", 5, "v1", "train"), "needs split"),
+        (("Landing", "light", 5, "v0", "test"), "no splits"),
+        (("Landing", "light", 5, "v2"), "unknown evaluation-set version"),
+        (("Landing", "light", 0), "n must be"),
+        (("Landing", "light", 2.5), "n must be"),
+    ],
+)
+def test_evaluation_set_refuses_bad_requests(args: tuple, match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        evaluation_set(*args)
+
+
 PINNED_DIGEST = "28b9a8b9955ad581"
+PINNED_DIGEST_V1_TEST = "53408ee90fb0f0ba"
