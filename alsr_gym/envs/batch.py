@@ -507,16 +507,14 @@ class AutogyroBatch:
             raise ValueError(f"action must be finite, got {a}")
         return a
 
-    def step(self, actions: np.ndarray) -> None:
-        """Advance every env one control step (actions (N, k), float64; the core clips them
-        to [-1, 1])."""
+    def _core_args(self, actions: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The core's arguments for one step: the seven-control actions, then the arrays."""
         if self._all_controls:
             full = np.ascontiguousarray(actions.reshape(self.n, 7))
         else:
             full = self._full_action
             full[:, self.action_idx] = actions.reshape(self.n, -1)
-        fn = core.step_batch_parallel if self.n >= PARALLEL_THRESHOLD else core.step_batch
-        fn(
+        return (
             full,
             self.x,
             self.act,
@@ -535,16 +533,17 @@ class AutogyroBatch:
             self.scratch,
         )
 
-    def step_out(
-        self, actions: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def _core(self) -> Any:
+        return core.step_batch_parallel if self.n >= PARALLEL_THRESHOLD else core.step_batch
+
+    def step(self, actions: np.ndarray) -> None:
+        """Advance every env one control step (actions (N, k), float64; the core clips them
+        to [-1, 1])."""
+        self._core()(*self._core_args(actions))
+
+    def step_out(self, actions: np.ndarray) -> core.StepOut:
         """:meth:`step`, returning fresh arrays (obs, reward, terminated, truncated, state,
         success) that the core's threads fill as they step (no copies afterwards)."""
-        if self._all_controls:
-            full = np.ascontiguousarray(actions.reshape(self.n, 7))
-        else:
-            full = self._full_action
-            full[:, self.action_idx] = actions.reshape(self.n, -1)
         n = self.n
         out = (
             np.empty_like(self.obs),
@@ -554,27 +553,8 @@ class AutogyroBatch:
             np.empty_like(self.x),
             np.empty(n, dtype=np.bool_),
         )
-        fn = core.step_batch_out_parallel if n >= PARALLEL_THRESHOLD else core.step_batch_out
-        fn(
-            full,
-            self.x,
-            self.act,
-            self.ep,
-            self.mem,
-            self.keys,
-            self.pv,
-            self.stall_table,
-            self.cfg,
-            self.obs,
-            self.reward,
-            self.terms,
-            self.terminated,
-            self.reason,
-            self.success,
-            self.scratch,
-            -1 if self.max_steps is None else int(self.max_steps),
-            out,
-        )
+        max_steps = -1 if self.max_steps is None else int(self.max_steps)
+        self._core()(*self._core_args(actions), max_steps, out)
         return out
 
     def truncated(self) -> np.ndarray:

@@ -334,6 +334,49 @@ def observe(
         o[j] = min(max(o[j], -OBS_CLIP), OBS_CLIP)
 
 
+StepOut = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+"""What a vector env's step returns: (obs, reward, terminated, truncated, state, success)."""
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _step_block(
+    lo: int,
+    hi: int,
+    work: np.ndarray,
+    action: np.ndarray,
+    x: np.ndarray,
+    act: np.ndarray,
+    ep: np.ndarray,
+    mem: np.ndarray,
+    keys: np.ndarray,
+    pv: np.ndarray,
+    tab: np.ndarray,
+    cfg: np.ndarray,
+    obs: np.ndarray,
+    reward: np.ndarray,
+    terms: np.ndarray,
+    terminated: np.ndarray,
+    reason: np.ndarray,
+    success: np.ndarray,
+    max_steps: int,
+    out: StepOut | None,
+) -> None:
+    """Step envs lo..hi-1 with the scratch row ``work``. With ``out`` (fresh arrays),
+    also write what a vector env returns, row by row while the row is in this thread's
+    cache; ``max_steps`` < 0: no time limit. (``out=None`` compiles without that part.)"""
+    for i in range(lo, hi):
+        _step_one(i, action, x, act, ep, mem, keys, pv, tab, cfg, obs, reward, terms,
+                  terminated, reason, success, work)
+        if out is not None:
+            o_obs, o_rew, o_term, o_trunc, o_x, o_succ = out
+            o_obs[i, :] = obs[i, :]
+            o_x[i, :] = x[i, :]
+            o_rew[i] = reward[i]
+            o_term[i] = terminated[i]
+            o_trunc[i] = max_steps >= 0 and mem[i, M.STEP] >= max_steps and not terminated[i]
+            o_succ[i] = success[i]
+
+
 @nb.njit(cache=True, error_model="numpy")
 def step_batch(
     action: np.ndarray,
@@ -352,29 +395,13 @@ def step_batch(
     reason: np.ndarray,
     success: np.ndarray,
     scratch: np.ndarray,
+    max_steps: int = -1,
+    out: StepOut | None = None,
 ) -> None:
-    """Step every env (serial loop; scratch row 0)."""
-    work = scratch[0]
-    for i in range(x.shape[0]):
-        _step_one(
-            i,
-            action,
-            x,
-            act,
-            ep,
-            mem,
-            keys,
-            pv,
-            tab,
-            cfg,
-            obs,
-            reward,
-            terms,
-            terminated,
-            reason,
-            success,
-            work,
-        )
+    """Step every env (serial loop; scratch row 0). See :func:`_step_block` for
+    ``max_steps`` and ``out``."""
+    _step_block(0, x.shape[0], scratch[0], action, x, act, ep, mem, keys, pv, tab, cfg, obs,
+                reward, terms, terminated, reason, success, max_steps, out)
 
 
 @nb.njit(cache=True, parallel=True, error_model="numpy")
@@ -395,125 +422,16 @@ def step_batch_parallel(
     reason: np.ndarray,
     success: np.ndarray,
     scratch: np.ndarray,
+    max_steps: int = -1,
+    out: StepOut | None = None,
 ) -> None:
-    """Step every env (threaded loop over the same per-env step): the envs in one
-    contiguous block per scratch row, each block on one thread."""
+    """:func:`step_batch` threaded: the envs in one contiguous block per scratch row,
+    each block on one thread."""
     n, rows = x.shape[0], scratch.shape[0]
     for b in nb.prange(rows):
-        work = scratch[b]
-        for i in range(b * n // rows, (b + 1) * n // rows):
-            _step_one(
-                i,
-                action,
-                x,
-                act,
-                ep,
-                mem,
-                keys,
-                pv,
-                tab,
-                cfg,
-                obs,
-                reward,
-                terms,
-                terminated,
-                reason,
-                success,
-                work,
-            )
-
-
-@nb.njit(cache=True, error_model="numpy")
-def _step_block_out(
-    lo: int,
-    hi: int,
-    work: np.ndarray,
-    action: np.ndarray,
-    x: np.ndarray,
-    act: np.ndarray,
-    ep: np.ndarray,
-    mem: np.ndarray,
-    keys: np.ndarray,
-    pv: np.ndarray,
-    tab: np.ndarray,
-    cfg: np.ndarray,
-    obs: np.ndarray,
-    reward: np.ndarray,
-    terms: np.ndarray,
-    terminated: np.ndarray,
-    reason: np.ndarray,
-    success: np.ndarray,
-    max_steps: int,
-    out: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
-) -> None:
-    """Step envs lo..hi-1 and write what a vector env returns into the fresh arrays
-    ``out`` = (obs, reward, terminated, truncated, state, success), row by row while the
-    row is in this thread's cache. ``max_steps`` < 0: no time limit."""
-    o_obs, o_rew, o_term, o_trunc, o_x, o_succ = out
-    for i in range(lo, hi):
-        _step_one(i, action, x, act, ep, mem, keys, pv, tab, cfg, obs, reward, terms,
-                  terminated, reason, success, work)
-        o_obs[i, :] = obs[i, :]
-        o_x[i, :] = x[i, :]
-        o_rew[i] = reward[i]
-        o_term[i] = terminated[i]
-        o_trunc[i] = max_steps >= 0 and mem[i, M.STEP] >= max_steps and not terminated[i]
-        o_succ[i] = success[i]
-
-
-@nb.njit(cache=True, error_model="numpy")
-def step_batch_out(
-    action: np.ndarray,
-    x: np.ndarray,
-    act: np.ndarray,
-    ep: np.ndarray,
-    mem: np.ndarray,
-    keys: np.ndarray,
-    pv: np.ndarray,
-    tab: np.ndarray,
-    cfg: np.ndarray,
-    obs: np.ndarray,
-    reward: np.ndarray,
-    terms: np.ndarray,
-    terminated: np.ndarray,
-    reason: np.ndarray,
-    success: np.ndarray,
-    scratch: np.ndarray,
-    max_steps: int,
-    out: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
-) -> None:
-    """:func:`step_batch` that also fills a vector env's return arrays (serial)."""
-    _step_block_out(0, x.shape[0], scratch[0], action, x, act, ep, mem, keys, pv, tab, cfg,
-                    obs, reward, terms, terminated, reason, success, max_steps, out)
-
-
-@nb.njit(cache=True, parallel=True, error_model="numpy")
-def step_batch_out_parallel(
-    action: np.ndarray,
-    x: np.ndarray,
-    act: np.ndarray,
-    ep: np.ndarray,
-    mem: np.ndarray,
-    keys: np.ndarray,
-    pv: np.ndarray,
-    tab: np.ndarray,
-    cfg: np.ndarray,
-    obs: np.ndarray,
-    reward: np.ndarray,
-    terms: np.ndarray,
-    terminated: np.ndarray,
-    reason: np.ndarray,
-    success: np.ndarray,
-    scratch: np.ndarray,
-    max_steps: int,
-    out: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
-) -> None:
-    """:func:`step_batch_out`, one contiguous block of envs per scratch row and thread."""
-    n, rows = x.shape[0], scratch.shape[0]
-    for b in nb.prange(rows):
-        _step_block_out(b * n // rows, (b + 1) * n // rows, scratch[b], action, x, act, ep,
-                        mem, keys, pv, tab, cfg, obs, reward, terms, terminated, reason,
-                        success, max_steps, out)
+        _step_block(b * n // rows, (b + 1) * n // rows, scratch[b], action, x, act, ep, mem,
+                    keys, pv, tab, cfg, obs, reward, terms, terminated, reason, success,
+                    max_steps, out)
 
 
 @nb.njit(cache=True, error_model="numpy")
