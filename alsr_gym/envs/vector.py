@@ -62,7 +62,8 @@ class AutogyroVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
             if mask is None or mask[i]:
                 self.batch.reset_env(i, seeds[i], opts)
                 self._autoreset[i] = False
-        return self.batch.obs.copy(), self._info()
+        b = self.batch
+        return b.obs.copy(), self._info(b.x.copy(), b.success.copy())
 
     def step(
         self, actions: np.ndarray
@@ -76,12 +77,11 @@ class AutogyroVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
             reward[i] = 0.0
             terminated[i] = truncated[i] = False
         self._autoreset = terminated | truncated
-        info = {"state": state, "success": success, "reason": _REASONS[b.reason]}
-        return obs, reward, terminated, truncated, info
+        return obs, reward, terminated, truncated, self._info(state, success)
 
-    def _info(self) -> dict[str, Any]:
-        b = self.batch
-        return {"state": b.x.copy(), "success": b.success.copy(), "reason": _REASONS[b.reason]}
+    def _info(self, state: np.ndarray, success: np.ndarray) -> dict[str, Any]:
+        """The step's info from arrays the caller owns (the true states, success flags)."""
+        return {"state": state, "success": success, "reason": _REASONS[self.batch.reason]}
 
 
 _REASONS = np.array([REASON_TEXT[r] for r in Reason], dtype=object)
