@@ -35,13 +35,20 @@ class PPOConfig:
     eval_freq: int = 200_000
     eval_cases: int = 20
     eval_turbulence: str = "light"
+    # the cases best-model selection scores: v1's validation split (nothing reported is
+    # chosen on the test split); "v0" is the published comparison's one set
+    eval_set: str = "v1"
     residual: bool = False
     residual_scale: float = 0.3
     env_kwargs: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        if self.task not in ("Stabilize", "Recovery", "Landing"):
-            raise ValueError(f"PPOConfig.task: unknown task {self.task!r}")
+        from alsr_gym.envs.tasks import TASKS
+
+        if self.task not in TASKS:
+            raise ValueError(
+                f"PPOConfig.task: unknown task {self.task!r}; choose one of {sorted(TASKS)}"
+            )
         for name, lo, hi in _INT_RANGES:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int):
@@ -55,7 +62,7 @@ class PPOConfig:
             if not (math.isfinite(f) and (flo < f if lo_open else flo <= f) and f <= fhi):
                 bounds = f"{'(' if lo_open else '['}{flo}, {fhi}]"
                 raise ValueError(f"PPOConfig.{name} must be in {bounds}, got {f!r}")
-        for name in ("version", "eval_turbulence"):
+        for name in ("version", "eval_turbulence", "eval_set"):
             if not isinstance(getattr(self, name), str):
                 raise TypeError(f"PPOConfig.{name} must be a string, got {getattr(self, name)!r}")
         if self.eval_turbulence not in ("none", "light", "moderate", "severe"):
@@ -63,6 +70,8 @@ class PPOConfig:
                 "PPOConfig.eval_turbulence must be none, light, moderate or severe, "
                 f"got {self.eval_turbulence!r}"
             )
+        if self.eval_set not in ("v0", "v1"):
+            raise ValueError(f"PPOConfig.eval_set must be v0 or v1, got {self.eval_set!r}")
         if not isinstance(self.residual, bool):
             raise TypeError(f"PPOConfig.residual must be True or False, got {self.residual!r}")
         arch = self.net_arch
@@ -118,6 +127,7 @@ class PPOConfig:
         if unknown:
             raise ValueError(f"unknown PPOConfig field(s) {unknown}")
         d = dict(d)
+        d.setdefault("eval_set", "v0")  # saved before the field: selected on v0's cases
         if isinstance(d.get("net_arch"), list):
             d["net_arch"] = tuple(d["net_arch"])
         return cls(**d)
@@ -147,17 +157,28 @@ _FLOAT_RANGES = (
 )
 
 
+# v2: the v1 envs, best-model selection on 50 cases of the v1 validation split (v1 of
+# Landing and v0 of the others selected on 20 cases of the scored v0 set)
 CONFIGS: dict[str, PPOConfig] = {
     "Stabilize": PPOConfig(
-        "Stabilize", total_timesteps=3_000_000, env_kwargs={"turbulence": "random"}
+        "Stabilize", version="v2", total_timesteps=3_000_000, eval_cases=50,
+        env_kwargs={"turbulence": "random"}
     ),
     "Recovery": PPOConfig(
-        "Recovery", total_timesteps=4_000_000, env_kwargs={"turbulence": "random"}
+        "Recovery", version="v2", total_timesteps=4_000_000, eval_cases=50,
+        env_kwargs={"turbulence": "random"}
     ),
-    # v1: long horizon (gamma 0.999, lambda 0.98, 1024-step rollouts) with the graded
-    # touchdown score; v0 (gamma 0.995) learned to fly but never to land
+    # long horizon (gamma 0.999, lambda 0.98, 1024-step rollouts) with the graded
+    # touchdown score; gamma 0.995 learned to fly but never to land
     "Landing": PPOConfig(
-        "Landing", version="v1", total_timesteps=6_000_000, gamma=0.999, gae_lambda=0.98,
-        n_steps=1024, batch_size=8192, env_kwargs={"turbulence": "random"}
+        "Landing", version="v2", total_timesteps=6_000_000, gamma=0.999, gae_lambda=0.98,
+        n_steps=1024, batch_size=8192, eval_cases=50, env_kwargs={"turbulence": "random"}
+    ),
+    # the engine-out landing: Landing's long-horizon settings (a 60 s episode, one
+    # touchdown score at the end)
+    "ForcedLanding": PPOConfig(
+        "ForcedLanding", version="v2", total_timesteps=6_000_000, gamma=0.999,
+        gae_lambda=0.98, n_steps=1024, batch_size=8192, eval_cases=50,
+        env_kwargs={"turbulence": "random"}
     ),
 }

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from alsr_gym.evaluation import evaluate, summarize
+from alsr_gym.evaluation import evaluate, evaluate_batch, summarize
 
 from .config import PPOConfig
 
@@ -69,6 +69,12 @@ class PPOPolicy:
             # the residual's base controller, designed on the preset of the env it flies
             self.base = lqr_base(task or "Stabilize", preset_name=base_preset)
             self.name = "residual PPO"
+
+    @property
+    def batched(self) -> bool:
+        """Acts on a batch of observations at once (see
+        :func:`alsr_gym.evaluation.evaluate_batch`)."""
+        return self.base is None
 
     def reset(self) -> None:
         if self.base is not None:
@@ -308,12 +314,16 @@ def train(
                 config.residual_scale if config.residual else None,
                 config.task,
             )
-            res = evaluate(
+            # v1: the validation split (the test split is the final report's alone)
+            run = evaluate_batch if pol.batched else evaluate
+            res = run(
                 pol,
                 config.task,
                 config.eval_turbulence,
                 config.eval_cases,
                 {k: v for k, v in config.env_kwargs.items() if k != "turbulence"},
+                set_version=config.eval_set,
+                split="validation" if config.eval_set == "v1" else None,
             )
             s = summarize(res)
             ret = s.metrics["return"][0]

@@ -20,7 +20,7 @@ from __future__ import annotations
 import csv
 import math
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -51,6 +51,7 @@ class ZeroPolicy:
     """Open loop: every action 0, i.e. the trim controls held (delta action mode)."""
 
     name = "open loop"
+    batched = True
 
     def __init__(self, action_dim: int = 7) -> None:
         self.action_dim = action_dim
@@ -70,6 +71,7 @@ class RandomPolicy:
     """Uniform random actions from a seeded generator."""
 
     name = "random"
+    batched = True
 
     def __init__(self, action_dim: int = 7, seed: int = 0) -> None:
         self.action_dim = action_dim
@@ -147,6 +149,88 @@ def evaluate(
             progress(k + 1, len(cases))
     env.close()
     return out
+
+
+def evaluate_batch(
+    controller: Any,
+    task: str,
+    turbulence: str | Sequence[str],
+    n_cases: int = 100,
+    env_kwargs: dict[str, Any] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    version: str = ENV_VERSION,
+    set_version: str = EVALUATION_VERSION,
+    split: str | None = None,
+    max_envs: int | None = None,
+) -> list[dict[str, Any]]:
+    """:func:`evaluate` for a controller that acts on a batch: every case of one or more
+    levels flown together on the compiled batch (at most ``max_envs`` at a time; a
+    finished slot takes the next case). The results are in case order, level by level,
+    and each equals :func:`evaluate`'s for its case (the same reset, the same steps).
+
+    The controller has ``batched = True`` and ``predict(obs (n, k), state,
+    episode_start (n,), deterministic)``; ``episode_start[i]`` marks the first step of
+    slot i's episode (a stateful controller restarts slot i there). ``update_info``, when
+    present, receives ``{"state": (n, 13)}`` after every reset and step.
+    """
+    if not getattr(controller, "batched", False):
+        raise ValueError(
+            f"{type(controller).__name__} does not act on batches (no batched = True); "
+            "score it with evaluate()"
+        )
+    from .envs.batch import AutogyroBatch, make_options
+
+    levels = (turbulence,) if isinstance(turbulence, str) else tuple(turbulence)
+    cases = [c for lv in levels for c in evaluation_set(task, lv, n_cases, set_version, split)]
+    spec = gym.spec(env_id(task, version))
+    kwargs = {**spec.kwargs, **(env_kwargs or {})}
+    kwargs.setdefault("max_episode_steps", spec.max_episode_steps)
+    n = len(cases) if max_envs is None else max(1, min(int(max_envs), len(cases)))
+    b = AutogyroBatch(make_options(task, kwargs), n)
+    slot_case = np.full(n, -1)
+    ret = np.zeros(n)
+    steps = np.zeros(n, dtype=np.int64)
+    start = np.zeros(n, dtype=np.bool_)
+    out: list[dict[str, Any] | None] = [None] * len(cases)
+    following = 0
+
+    def load(i: int) -> None:
+        nonlocal following
+        seed, opts = cases[following if following < len(cases) else int(slot_case[i])]
+        b.reset_env(i, seed, opts)
+        if following < len(cases):
+            slot_case[i] = following
+            following += 1
+        else:
+            slot_case[i] = -1  # idle: flies its last case again, unscored
+        ret[i], steps[i], start[i] = 0.0, 0, True
+
+    for i in range(n):
+        load(i)
+    has_info = hasattr(controller, "update_info")
+    done_count = 0
+    while done_count < len(cases):
+        if has_info:
+            controller.update_info({"state": b.x.copy()})
+        action, _ = controller.predict(b.obs.copy(), None, start.copy(), True)
+        start[:] = False
+        b.step(b.check_actions(np.asarray(action, dtype=np.float32), single=False))
+        ret += b.reward
+        steps += 1
+        finished = b.terminated | b.truncated()
+        for i in np.flatnonzero(finished):
+            k = int(slot_case[i])
+            if k >= 0:
+                m = b.metrics(int(i))
+                m["return"] = float(ret[i])
+                m["steps"] = int(steps[i])
+                m["truncated"] = bool(not b.terminated[i])
+                out[k] = m
+                done_count += 1
+                if progress is not None:
+                    progress(done_count, len(cases))
+            load(int(i))
+    return [m for m in out if m is not None]
 
 
 def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -363,6 +447,7 @@ __all__ = [
     "Summary",
     "ZeroPolicy",
     "evaluate",
+    "evaluate_batch",
     "evaluation_set",
     "plot_success",
     "run_episode",
