@@ -1,20 +1,26 @@
-"""Score controllers head to head on each task's fixed evaluation sets.
+"""Score controllers head to head on each task's fixed evaluation sets: the main job.
 
-    python -m agents.compare --out results/comparison [--tasks Stabilize Recovery Landing]
-        [--levels none light moderate severe] [--cases 100]
-        [--controllers open random lqr lqr_ekf ppo residual] [--checkpoints checkpoints]
-        [--env-version v1] [--preset alsr_av_stall]
+    python -m agents.compare [--out runs/comparison] [--tasks ...] [--levels ...]
+        [--cases 100] [--controllers open random lqr lqr_ekf ppo residual]
+        [--checkpoints checkpoints/v1] [--env-version v1] [--split test] [--preset NAME]
 
-Writes ``comparison.md`` and ``comparison.csv`` (success with 95 % Wilson intervals and
-task metrics with 95 % half-widths), ``success_vs_turbulence.png``,
+On its defaults it flies every controller on every task (the four of the v1 envs) and
+turbulence level, 100 cases each of the v1 evaluation set's test split (the cases
+nothing was tuned or selected on), and writes to ``runs/comparison`` (not tracked):
+``comparison.md`` and ``comparison.csv`` (success with 95 % intervals, task metrics with
+95 % half-widths; the trained agents as the IQM over their seeds with a two-level
+bootstrap interval and each seed's rate), ``success_vs_turbulence.png``,
 ``time_histories_<task>.png`` (a few cases side by side) and ``learning_curves.png``
-(from the checkpoints' ``learning_curve.csv``).
+(the checkpoints' validation success during training, mean and range over seeds). It
+prints its progress with an estimate of the time left.
 
-The runner and the tables are :mod:`alsr_gym.evaluation`'s, shared with
-``baselines.report``. The LQR rows are built by :data:`LQR_KINDS` through the only import
-of ``baselines`` in ``agents`` besides the residual's base controller
-(:func:`agents.residual.lqr_base`): both are lazy, inside the function that needs them, so
-``agents`` imports without the ``control`` extra and ``baselines`` never imports ``agents``.
+Every controller flies a whole set in one batch (:func:`alsr_gym.evaluation.evaluate_batch`;
+the LQR and the residual agents' LQR base act on the batch row by row). The trained
+agents are the folders ``<ppo|residual>_<task>_s<seed>`` of ``--checkpoints`` (or the
+first release's ``<ppo|residual>_<task>``). The LQR rows come through the only import of
+``baselines`` in ``agents`` besides the residual's base controller
+(:func:`agents.residual.lqr_base`): both are lazy, so ``agents`` imports without the
+``control`` extra and ``baselines`` never imports ``agents``.
 """
 
 from __future__ import annotations
@@ -40,7 +46,10 @@ from alsr_gym.evaluation import (
     write_tables,
 )
 
-TASKS = ("Stabilize", "Recovery", "Landing")
+# the published checkpoints of each env version
+CHECKPOINTS = {"v0": Path("checkpoints"), "v1": Path("checkpoints/v1")}
+
+TASKS = ("Stabilize", "Recovery", "Landing", "ForcedLanding")
 CONTROLLERS = ("open", "random", "lqr", "lqr_ekf", "ppo", "residual")
 # controller kind -> the LQR's estimator
 LQR_KINDS = {"lqr": "none", "lqr_ekf": "ekf"}
@@ -54,10 +63,19 @@ def lqr_controller(kind: str, task: str, preset_name: str) -> Any:
 
 
 def checkpoint_env_version(folder: Path) -> str:
-    """The env version a shipped checkpoint was trained on (``published.json``; v0 when
-    it does not say: every checkpoint from before the v1 ids)."""
+    """The env version a shipped checkpoint was trained on (its ``config.json``'s
+    ``env_version``, else ``published.json`` beside it; v0 when neither says: every
+    checkpoint from before the v1 ids)."""
     import json
 
+    cfg = folder / "config.json"
+    if cfg.exists():
+        try:
+            version = json.loads(cfg.read_text()).get("env_version")
+        except ValueError:
+            version = None
+        if version:
+            return str(version)
     published = folder.parent / "published.json"
     if published.exists():
         entry = json.loads(published.read_text()).get(folder.name, {})
@@ -65,13 +83,29 @@ def checkpoint_env_version(folder: Path) -> str:
     return "v0"
 
 
+def agent_folders(kind: str, task: str, checkpoints: Path) -> list[tuple[int | None, Path]]:
+    """The checkpoint folders of an agent kind on a task: ``<kind>_<task>_s<seed>``
+    (seed order), or the single ``<kind>_<task>`` of the first release."""
+    prefix = f"{'ppo' if kind == 'ppo' else 'residual'}_{task.lower()}"
+    seeded = []
+    for d in checkpoints.glob(f"{prefix}_s*"):
+        tail = d.name[len(prefix) + 2 :]
+        if d.is_dir() and tail.isdigit():
+            seeded.append((int(tail), d))
+    if seeded:
+        return sorted(seeded)
+    single = checkpoints / prefix
+    return [(None, single)] if single.is_dir() else []
+
+
 def make_controller(
     kind: str, task: str, checkpoints: Path, version: str = ENV_VERSION,
     preset_name: str | None = None,
 ) -> Any | None:
     """A controller by short name for the env ids of ``version`` (flying ``preset_name``,
-    default the version's preset), or None when its checkpoint is missing or was trained
-    on another env version or preset (said on stdout)."""
+    default the version's): for the trained agents a list of (seed, controller), one per
+    training seed; None when no checkpoint is there or those there were trained on
+    another env version or preset (said on stdout)."""
     if kind == "open":
         return ZeroPolicy()
     if kind == "random":
@@ -84,19 +118,54 @@ def make_controller(
         return None
     preset_name = preset_name or ENV_PRESETS[version]
     if kind in LQR_KINDS:
-        return lqr_controller(kind, task, preset_name)
+        try:
+            return lqr_controller(kind, task, preset_name)
+        except ValueError as e:  # no design for this task
+            print(f"{task}: no {kind}: {e}", flush=True)
+            return None
     from .ppo import PPOPolicy
 
-    folder = checkpoints / (f"ppo_{task.lower()}" if kind == "ppo" else f"residual_{task.lower()}")
-    if not folder.exists():
+    found = agent_folders(kind, task, checkpoints)
+    if not found:
         return None
-    trained_on = checkpoint_env_version(folder)
-    if trained_on != version:
-        print(f"{task}: {folder} was trained on the {trained_on} envs, not {version}; "
-              "withdrawn here until it is retrained", flush=True)
+    out = []
+    for seed, folder in found:
+        trained_on = checkpoint_env_version(folder)
+        if trained_on != version:
+            print(f"{task}: {folder} was trained on the {trained_on} envs, not {version}; "
+                  "withdrawn here until it is retrained", flush=True)
+            continue
+        # a folder that is there but unusable is an error
+        out.append((seed, PPOPolicy.load(folder, base_preset=preset_name)))
+    if not out:
         return None
-    # a folder that is there but unusable is an error
-    return PPOPolicy.load(folder, base_preset=preset_name)
+    return out if found[0][0] is not None else out[0][1]
+
+
+# relative cost of a controller's set, for the estimate of the time left: per env step
+# of each kind (a trained agent's per seed) and the tasks' typical episode lengths
+_KIND_COST = {"open": 1.0, "random": 1.0, "lqr": 2.0, "lqr_ekf": 5.0, "ppo": 2.0,
+              "residual": 6.0}
+_TASK_STEPS = {"Stabilize": 1500, "Recovery": 400, "Landing": 800, "ForcedLanding": 1600}
+
+
+class Progress:
+    """Overall progress of the main job, with the time left (printed after each set)."""
+
+    def __init__(self, tasks: tuple[str, ...], kinds: tuple[str, ...]) -> None:
+        self.cost = {(t, k): _KIND_COST.get(k, 1.0) * _TASK_STEPS.get(t, 1000)
+                     for t in tasks for k in kinds}
+        self.total = sum(self.cost.values())
+        self.done = 0.0
+        self.t0 = time.perf_counter()
+
+    def __call__(self, task: str, kind: str, seconds: float) -> None:
+        self.done += self.cost.get((task, kind), 0.0)
+        elapsed = time.perf_counter() - self.t0
+        frac = min(self.done / self.total, 1.0)
+        left = elapsed * (1 - frac) / max(frac, 1e-9)
+        print(f"progress: {100 * frac:3.0f} % ({task} {kind} took {seconds:.0f} s; "
+              f"{elapsed / 60:.1f} min so far, about {left / 60:.1f} min left)", flush=True)
 
 
 def compare(
@@ -109,12 +178,16 @@ def compare(
     stem: str = "comparison",
     version: str = ENV_VERSION,
     preset_name: str | None = None,
+    split: str | None = "test",
 ) -> list[dict[str, Any]]:
     """Evaluate every controller kind on every task and level of the env ids of
-    ``version`` (flying ``preset_name``, default the version's); write ``stem``.md/.csv."""
+    ``version`` (flying ``preset_name``, default the version's) on the evaluation set
+    v1's ``split`` (None: the v0 set); write ``stem``.md/.csv."""
+    set_version = "v0" if split is None else "v1"
     rows = score(
         lambda kind, task: make_controller(kind, task, checkpoints, version, preset_name),
-        tasks, levels, cases, kinds, version, preset_name,
+        tasks, levels, cases, kinds, version, preset_name, set_version, split,
+        progress=Progress(tasks, kinds),
     )
     write_tables(out, rows, tasks, levels, kinds, cases, stem)
     return rows
@@ -130,6 +203,7 @@ def plots(
     histories: bool = True,
     version: str = ENV_VERSION,
     preset_name: str | None = None,
+    split: str | None = "test",
 ) -> None:
     """Success against turbulence; optionally time histories and learning curves."""
     import gymnasium as gym
@@ -155,20 +229,22 @@ def plots(
             (8, "altitude (m)", -1.0),
         ),
         "Landing": ((6, "north (m)", 1.0), (8, "altitude (m)", -1.0), (0, "u (m/s)", 1.0)),
+        "ForcedLanding": ((6, "north (m)", 1.0), (8, "altitude (m)", -1.0),
+                          (12, "Omega (rad/s)", 1.0)),
     }
+    def first(made: Any) -> Any:  # a trained agent's first seed
+        return made[0][1] if isinstance(made, list) else made
+
     for task in tasks:
-        present = [
-            k
-            for k in kinds
-            if k not in ("random",)
-            and make_controller(k, task, checkpoints, version, preset_name) is not None
-        ]
-        cases = evaluation_set(task, "moderate", 3)
+        made = {k: make_controller(k, task, checkpoints, version, preset_name)
+                for k in kinds if k != "random"}
+        present = [k for k, c in made.items() if c is not None]
+        cases = evaluation_set(task, "moderate", 3, "v0" if split is None else "v1", split)
         fig, axes = plt.subplots(3, len(cases), figsize=(5 * len(cases), 7.5), squeeze=False)
         env = gym.make(env_id(task, version),
                        **({} if preset_name is None else {"preset": preset_name}))
         for kind in present:
-            ctrl = make_controller(kind, task, checkpoints, version, preset_name)
+            ctrl = first(made[kind])
             for c, (seed, opts) in enumerate(cases):
                 m = run_episode(env, ctrl, seed, opts, record=True)
                 st = m["states"]
@@ -190,34 +266,48 @@ def plots(
 
 
 def learning_curves(out: Path, tasks: tuple[str, ...], checkpoints: Path) -> None:
-    """Success on the fixed cases during training, from the checkpoints' curves."""
+    """Success on the selection cases during training (the validation split for v1
+    checkpoints): per task and agent, the mean over seeds with their range as a band."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for task in tasks:
-        for prefix in ("ppo", "residual"):
-            path = checkpoints / f"{prefix}_{task.lower()}" / "learning_curve.csv"
-            if not path.exists():
+    fig, axes = plt.subplots(1, len(tasks), figsize=(4.5 * len(tasks), 3.6), squeeze=False)
+    for ax, task in zip(axes[0], tasks, strict=True):
+        for kind in ("ppo", "residual"):
+            curves = []
+            for _, folder in agent_folders(kind, task, checkpoints):
+                path = folder / "learning_curve.csv"
+                if not path.exists():
+                    continue
+                # a run killed while appending may end in a partial row: skip it
+                data = np.genfromtxt(path, delimiter=",", names=True, invalid_raise=False)
+                steps = np.atleast_1d(data["timesteps"])
+                keep = np.r_[np.diff(steps) > 0, True]  # the last row repeats the final step
+                curves.append((steps[keep], np.atleast_1d(data["eval_success"])[keep]))
+            if not curves:
                 continue
-            # a run killed while appending may end in a partial row: skip it
-            data = np.genfromtxt(path, delimiter=",", names=True, invalid_raise=False)
-            ax.plot(
-                np.atleast_1d(data["timesteps"]),
-                np.atleast_1d(data["eval_success"]),
-                "o-",
-                ms=3,
-                label=f"{prefix} {task}",
-            )
-    ax.set_xlabel("environment steps")
-    ax.set_ylabel("success on the fixed cases (light)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+            grid = np.unique(np.concatenate([c[0] for c in curves]))
+            vals = np.array([np.interp(grid, st, sc) for st, sc in curves])
+            label = f"{'PPO' if kind == 'ppo' else 'residual PPO'} ({len(curves)} seeds)"
+            line = ax.plot(grid, vals.mean(0), "-", label=label)[0]
+            ax.fill_between(grid, vals.min(0), vals.max(0), alpha=0.25, color=line.get_color())
+        ax.set_title(task)
+        ax.set_xlabel("environment steps")
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_ylabel("success on the selection cases")
+    axes[0, 0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out / "learning_curves.png", dpi=110)
     plt.close(fig)
+
+
+_TEXT_COLUMNS = ("task", "controller", "kind", "turbulence", "env_version", "preset",
+                 "evaluation_set", "per_seed", "seeds")
+# --evaluation-set: the set (its split) -> split argument
+EVALUATION_SETS = {"v1/test": "test", "v1/validation": "validation", "v0": None}
 
 
 def merge(out: Path, parts: list[Path], cases: int, checkpoints: Path) -> None:
@@ -227,9 +317,8 @@ def merge(out: Path, parts: list[Path], cases: int, checkpoints: Path) -> None:
     rows: list[dict[str, Any]] = []
     for part in parts:
         for r in csv.DictReader(open(part / "comparison.csv")):
-            rows.append({k: (float(v) if k not in ("task", "controller", "kind", "turbulence",
-                                                    "env_version", "preset")
-                             and v not in ("",) else v) for k, v in r.items()})
+            rows.append({k: (float(v) if k not in _TEXT_COLUMNS and v not in ("",) else v)
+                         for k, v in r.items()})
         for png in part.glob("time_histories_*.png"):
             if part != out:
                 shutil.copy2(png, out / png.name)
@@ -237,21 +326,27 @@ def merge(out: Path, parts: list[Path], cases: int, checkpoints: Path) -> None:
     levels = tuple(lv for lv in EVALUATION_LEVELS if any(r["turbulence"] == lv for r in rows))
     kinds = tuple(k for k in CONTROLLERS if any(r["kind"] == k for r in rows))
     write_tables(out, rows, tasks, levels, kinds, cases)
-    plots(out, rows, tasks, levels, kinds, checkpoints, histories=False)
+    plots(out, rows, tasks, levels, kinds, checkpoints, histories=False, split=None)
     if any(k in ("ppo", "residual") for k in kinds):
         learning_curves(out, tasks, checkpoints)
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--out", default="results/comparison")
+    p.add_argument("--out", default="runs/comparison",
+                   help="output folder (default runs/comparison, not tracked)")
     p.add_argument("--tasks", nargs="+", default=list(TASKS), choices=TASKS)
     p.add_argument(
         "--levels", nargs="+", default=list(EVALUATION_LEVELS), choices=EVALUATION_LEVELS
     )
     p.add_argument("--cases", type=int, default=100)
     p.add_argument("--controllers", nargs="+", default=list(CONTROLLERS), choices=CONTROLLERS)
-    p.add_argument("--checkpoints", default="checkpoints")
+    p.add_argument("--checkpoints", default=None,
+                   help="folder of the trained agents (default the env version's published "
+                   "ones: checkpoints/v1, or checkpoints for v0)")
+    p.add_argument("--evaluation-set", default="v1/test", choices=sorted(EVALUATION_SETS),
+                   help="the cases: v1's test split (default; nothing was tuned on it), its "
+                   "validation split, or the v0 set of the first release")
     p.add_argument("--env-version", default=ENV_VERSION, choices=sorted(ENV_PRESETS),
                    help="env ids to score on (default the current one)")
     p.add_argument("--preset", default=None,
@@ -263,7 +358,8 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.cases is not None and not 1 <= args.cases <= 1000:
         p.error(f"--cases must be in [1, 1000] (the size of the evaluation sets), got {args.cases}")
-    ckdir = Path(args.checkpoints)
+    ckdir = Path(args.checkpoints) if args.checkpoints else CHECKPOINTS[args.env_version]
+    split = EVALUATION_SETS[args.evaluation_set]
     if any(k in ("ppo", "residual") for k in args.controllers) and not ckdir.is_dir():
         p.error(f"--checkpoints {ckdir}: no such folder (needed for the ppo and residual "
                 "controllers; choose others with --controllers)")
@@ -273,7 +369,7 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     if args.merge:
-        merge(out, [Path(d) for d in args.merge], args.cases, Path(args.checkpoints))
+        merge(out, [Path(d) for d in args.merge], args.cases, ckdir)
         print(f"wrote {out / 'comparison.md'}")
         return 0
     t0 = time.perf_counter()
@@ -287,6 +383,7 @@ def main(argv: list[str] | None = None) -> int:
             ckdir,
             version=args.env_version,
             preset_name=args.preset,
+            split=split,
         )
     except (OSError, ValueError) as e:  # an unusable checkpoint
         print(f"agents.compare: error: {e}", file=sys.stderr)
@@ -302,9 +399,10 @@ def main(argv: list[str] | None = None) -> int:
             tuple(args.tasks),
             tuple(args.levels),
             tuple(args.controllers),
-            Path(args.checkpoints),
+            ckdir,
             version=args.env_version,
             preset_name=args.preset,
+            split=split,
         )
     print(f"wrote {out / 'comparison.md'} ({time.perf_counter() - t0:.0f} s)")
     return 0

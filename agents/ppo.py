@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from alsr_gym.evaluation import evaluate, evaluate_batch, summarize
+from alsr_gym.evaluation import evaluate_batch, summarize
 
 from .config import PPOConfig
 
@@ -70,11 +70,7 @@ class PPOPolicy:
             self.base = lqr_base(task or "Stabilize", preset_name=base_preset)
             self.name = "residual PPO"
 
-    @property
-    def batched(self) -> bool:
-        """Acts on a batch of observations at once (see
-        :func:`alsr_gym.evaluation.evaluate_batch`)."""
-        return self.base is None
+    batched = True  # acts on a batch of observations (the residual's base row by row)
 
     def reset(self) -> None:
         if self.base is not None:
@@ -90,7 +86,7 @@ class PPOPolicy:
         o = np.clip((np.asarray(obs) - self.mean) / self.std, -self.clip, self.clip)
         a, _ = self.model.predict(o.astype(np.float32), deterministic=deterministic)
         if self.base is not None:
-            base, _ = self.base.predict(obs)
+            base, _ = self.base.predict(obs, None, episode_start)
             a = np.clip(base + self.residual_scale * a, -1.0, 1.0)
         return np.asarray(a, dtype=np.float32), state
 
@@ -315,8 +311,7 @@ def train(
                 config.task,
             )
             # v1: the validation split (the test split is the final report's alone)
-            run = evaluate_batch if pol.batched else evaluate
-            res = run(
+            res = evaluate_batch(
                 pol,
                 config.task,
                 config.eval_turbulence,

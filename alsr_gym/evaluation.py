@@ -283,7 +283,59 @@ def timed(fn: Callable[[], Any]) -> tuple[Any, float]:
     return out, time.perf_counter() - t0
 
 
+# ------------------------------------------------------------------ across seeds
+def iqm(values: np.ndarray) -> float:
+    """Interquartile mean: the mean of the middle half (25 % trimmed from each end, as
+    rliable's; with fewer than four values nothing is trimmed and it is the mean)."""
+    v = np.sort(np.asarray(values, dtype=float).ravel())
+    k = int(math.floor(0.25 * v.size))
+    return float(v[k : v.size - k].mean())
+
+
+def seed_interval(
+    scores: np.ndarray, n_boot: int = 2000, seed: int = 0, level: float = 0.95
+) -> tuple[float, float, float]:
+    """IQM over training seeds of their per-seed means, with a two-level percentile
+    bootstrap interval: resample the seeds, then each resampled seed's episodes
+    (``scores``: (seeds, episodes), e.g. success as 0/1). The interval carries both the
+    spread between seeds and the finite evaluation set. Returns (IQM, low, high)."""
+    a = np.asarray(scores, dtype=float)
+    if a.ndim != 2 or a.size == 0:
+        raise ValueError(f"scores must be (seeds, episodes), got shape {a.shape}")
+    rng = np.random.default_rng(seed)
+    n_s, n_e = a.shape
+    point = iqm(a.mean(axis=1))
+    pick_s = rng.integers(0, n_s, size=(n_boot, n_s))
+    pick_e = rng.integers(0, n_e, size=(n_boot, n_s, n_e))
+    boot = a[pick_s[:, :, None], pick_e].mean(axis=2)  # (n_boot, n_s) per-seed means
+    k = int(math.floor(0.25 * n_s))
+    boot.sort(axis=1)
+    stat = boot[:, k : n_s - k].mean(axis=1)
+    lo, hi = np.quantile(stat, [(1 - level) / 2, (1 + level) / 2])
+    return point, float(lo), float(hi)
+
+
 # ------------------------------------------------------------------ comparison tables
+def run_set(
+    controller: Any,
+    task: str,
+    levels: tuple[str, ...],
+    cases: int,
+    env_kwargs: dict[str, Any] | None = None,
+    version: str = ENV_VERSION,
+    set_version: str = EVALUATION_VERSION,
+    split: str | None = None,
+) -> dict[str, list[dict[str, Any]]]:
+    """Episodes of one controller on a task's set at every level: batched when it can
+    (:func:`evaluate_batch`, all levels in one batch), else one by one."""
+    kw = {"env_kwargs": env_kwargs, "version": version, "set_version": set_version,
+          "split": split}
+    if getattr(controller, "batched", False):
+        res = evaluate_batch(controller, task, levels, cases, **kw)  # type: ignore[arg-type]
+        return {lv: res[k * cases : (k + 1) * cases] for k, lv in enumerate(levels)}
+    return {lv: evaluate(controller, task, lv, cases, **kw) for lv in levels}  # type: ignore[arg-type]
+
+
 def score(
     make: Callable[[str, str], Any | None],
     tasks: tuple[str, ...],
@@ -292,48 +344,71 @@ def score(
     kinds: tuple[str, ...],
     version: str = ENV_VERSION,
     preset_name: str | None = None,
+    set_version: str = EVALUATION_VERSION,
+    split: str | None = None,
+    progress: Callable[[str, str, float], None] | None = None,
 ) -> list[dict[str, Any]]:
     """Evaluate every controller kind on every task and level: one row each.
 
-    ``make(kind, task)`` builds the controller of a kind for a task (None: skipped, said
-    on stdout); the envs are those of ``version``, flying ``preset_name`` (default the
-    version's). A row holds the success rate, its Wilson interval and every metric's mean
-    and 95 % half-width (``key`` and ``key_ci``).
+    ``make(kind, task)`` builds the controller of a kind for a task, or a list of them
+    (one per training seed: the row is their IQM with a two-level bootstrap interval,
+    :func:`seed_interval`; a list of (seed, controller) pairs names the seeds), or None
+    (skipped, said on stdout); the envs are those of ``version`` flying ``preset_name``
+    (default the version's), on the evaluation set ``set_version`` (``split``). A row
+    holds the success rate, its interval (Wilson's for one controller) and every
+    metric's mean and 95 % half-width (``key`` and ``key_ci``) over all its episodes.
+    ``progress(task, kind, seconds)`` is called after each controller's set.
     """
     rows: list[dict[str, Any]] = []
     kw = {} if preset_name is None else {"preset": preset_name}
     for task in tasks:
         for kind in kinds:
-            ctrl = make(kind, task)
-            if ctrl is None:
+            made = make(kind, task)
+            if made is None or (isinstance(made, list) and not made):
                 print(f"{task}: no checkpoint for {kind}, skipped", flush=True)
                 continue
+            seeded = made if isinstance(made, list) else [(None, made)]
+            seeded = [m if isinstance(m, tuple) else (None, m) for m in seeded]
+            t0 = time.perf_counter()
+            runs = [run_set(c, task, levels, cases, kw, version, set_version, split)
+                    for _, c in seeded]
+            name = getattr(seeded[0][1], "name", kind)
             for level in levels:
-                t0 = time.perf_counter()
-                s = summarize(evaluate(ctrl, task, level, cases, env_kwargs=kw,
-                                       version=version))
+                episodes = [ep for r in runs for ep in r[level]]
+                s = summarize(episodes)
                 row: dict[str, Any] = {
                     "env_version": version,
+                    "evaluation_set": set_version + (f" {split}" if split else ""),
                     "task": task,
-                    "controller": getattr(ctrl, "name", kind),
+                    "controller": name,
                     "kind": kind,
                     "turbulence": level,
                     "n": s.n,
-                    "success": s.success,
-                    "ci_low": s.success_ci[0],
-                    "ci_high": s.success_ci[1],
+                    "seeds": len(runs) if isinstance(made, list) else "",
                 }
+                if isinstance(made, list):
+                    succ = np.array([[ep["success"] for ep in r[level]] for r in runs], float)
+                    point, lo, hi = seed_interval(succ)
+                    row.update(success=point, ci_low=lo, ci_high=hi)
+                    row["per_seed"] = " ".join(
+                        f"{'s' + str(sd) if sd is not None else k}:{m:.2f}"
+                        for k, ((sd, _), m) in enumerate(zip(seeded, succ.mean(1), strict=True))
+                    )
+                else:
+                    row.update(success=s.success, ci_low=s.success_ci[0],
+                               ci_high=s.success_ci[1])
                 if preset_name is not None:
                     row["preset"] = preset_name
                 for key, (mean, half) in s.metrics.items():
                     row[key], row[key + "_ci"] = mean, half
                 rows.append(row)
                 print(
-                    f"{task:9s} {row['controller']:17s} {level:8s} success "
-                    f"{s.success:6.1%} [{s.success_ci[0]:.2f}, {s.success_ci[1]:.2f}] "
-                    f"({time.perf_counter() - t0:.0f} s)",
+                    f"{task:13s} {row['controller']:17s} {level:8s} success "
+                    f"{row['success']:6.1%} [{row['ci_low']:.2f}, {row['ci_high']:.2f}]",
                     flush=True,
                 )
+            if progress is not None:
+                progress(task, kind, time.perf_counter() - t0)
     return rows
 
 
@@ -368,13 +443,20 @@ def write_tables(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
         w.writerows(rows)
     versions = sorted({str(r.get("env_version", "v0")) for r in rows}) or [ENV_VERSION]
     presets = sorted({str(r["preset"]) for r in rows if r.get("preset")})
+    sets = sorted({str(r.get("evaluation_set", "v0")) for r in rows}) or ["v0"]
+    seeded = any(r.get("seeds") not in (None, "") for r in rows)
     md = [
         f"# Controllers on the fixed evaluation sets (env {', '.join(versions)}, "
         + (f"preset {', '.join(presets)}, " if presets else "")
-        + "evaluation set v0)",
+        + f"evaluation set {', '.join(sets)})",
         "",
         f"{cases} cases per task and turbulence level; success with its 95 % Wilson "
-        "interval; metric means over the episodes that have them.",
+        "interval; metric means over the episodes that have them."
+        + (" Trained agents: the interquartile mean (IQM) over their training seeds of "
+           "each seed's success rate, with a 95 % two-level bootstrap interval (seeds, "
+           "then cases within each seed; 2000 resamples); the per-seed rates are in the "
+           "CSV (`per_seed`). With three seeds the IQM trims nothing and is their mean."
+           if seeded else ""),
         "",
     ]
     for task in tasks:
@@ -388,7 +470,10 @@ def write_tables(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
             sel = {r["turbulence"]: r for r in rows if r["task"] == task and r["kind"] == kind}
             if not sel:
                 continue
-            name = next(iter(sel.values()))["controller"]
+            first = next(iter(sel.values()))
+            name = first["controller"]
+            if first.get("seeds") not in (None, ""):
+                name += f" (IQM, {first['seeds']} seeds)"
             cells = [
                 f"{100 * sel[lv]['success']:.0f} % [{100 * sel[lv]['ci_low']:.0f}-"
                 f"{100 * sel[lv]['ci_high']:.0f}]"
@@ -448,6 +533,9 @@ __all__ = [
     "ZeroPolicy",
     "evaluate",
     "evaluate_batch",
+    "iqm",
+    "run_set",
+    "seed_interval",
     "evaluation_set",
     "plot_success",
     "run_episode",

@@ -14,8 +14,13 @@ Guidance (classical, on top of the SAS, giving the references it tracks):
   reference falls to :data:`FLARE_SPEED`.
 
 The state comes from the true state (``estimator="none"``, via ``update_info``) or from
-a filterpy ``ExtendedKalmanFilter`` whose prediction integrates the nonlinear model with
-the measured actuator positions and whose Jacobians come from the scheduled linear models.
+an extended Kalman filter (:class:`StateEstimator`) that knows about wind: it estimates the
+horizontal wind with the 13 states, predicts by integrating the nonlinear model in that
+wind with the measured actuator positions, and fuses the air data, attitude, GPS, sink
+rate, ground speed and, on the landing tasks, the radar altimeter. The controller acts on
+one aircraft or on a batch (``predict`` on (n, k) observations: one independent
+controller per row, restarted where ``episode_start`` is set), so a whole evaluation set
+or a residual agent's training batch flies through one call per step.
 
 Everything the controller knows of the env comes from its public models
 (:mod:`alsr_gym.envs.models`: observation decode, action scaling, sensors, actuators) and
@@ -27,17 +32,16 @@ stabilise with it).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
 from scipy.linalg import expm
 
-from alsr_gym.analysis import linearize
 from alsr_gym.dynamics import ControlIdx as C
 from alsr_gym.dynamics import StateIdx as S
-from alsr_gym.dynamics import outputs, rk4_step
+from alsr_gym.dynamics import derivatives, outputs, rk4_step
 from alsr_gym.envs.batch import EnvOptions
-from alsr_gym.envs.core import ned_velocity
 from alsr_gym.envs.models import (
     SensorModel,
     action_scaling,
@@ -47,36 +51,94 @@ from alsr_gym.envs.models import (
 )
 from alsr_gym.params import preset
 
-from .lqr import _IDX, _SIGN, NZ, schedule
+from .lqr import _IDX, _SIGN, FLARE, NZ, schedule
 
 _DEG = math.pi / 180.0
-# landing guidance, tuned on 30 cases of the moderate-turbulence set with the full-state
-# SAS (a coarse grid over these five values; see the closing note of the LQR issue)
-FLARE_HEIGHT = 5.0  # m
-FLARE_TAU = 0.8  # s: sink rate = (h - FLARE_TARGET) / FLARE_TAU in the flare
-FLARE_TARGET = -1.0  # m: aim the exponential below the ground so it completes
-APPROACH_SPEED = 38.0  # m/s
-FLARE_SPEED = 26.0  # m/s: a speed offset below the slowest trim bleeds speed in the flare
-AIM_SHORT = 100.0  # m: the glide path aims this far short of the mark (the float)
-FLARE_PITCH = 7 * _DEG  # nose-up offset in the flare
 GLIDE = 7 * _DEG
 
+
+@dataclass(frozen=True)
+class LandingGuidance:
+    """The landing guidance's constants (see the module docstring).
+
+    The approach tracks a straight path aimed ``aim_short`` before the mark at
+    ``approach_speed``. The flare starts when the time to touchdown (the height above
+    the ground over the sink rate) falls below ``flare_time``, or at ``flare_height``
+    at the latest. From there the height reference follows an exponential towards
+    ``flare_target`` whose time constant is the time to touchdown at the start (so the
+    reference sink rate starts at the aircraft's and falls in proportion to the height:
+    a constant time to touchdown), and the speed and pitch references move, over
+    ``flare_ramp`` seconds, to ``flare_speed`` and ``flare_pitch`` above the trim.
+    """
+
+    approach_speed: float = 38.0  # m/s
+    aim_short: float = 100.0  # m: the path aims this far short of the mark (the float)
+    flare_time: float = 0.0  # s of time to touchdown that start the flare (0: height only)
+    flare_height: float = 5.0  # m: the flare starts at this height at the latest
+    flare_target: float = -1.0  # m: aim the exponential below the ground so it completes
+    flare_speed: float = 26.0  # m/s: below the slowest trim, bleeds speed in the flare
+    flare_pitch: float = 7 * _DEG  # nose-up offset in the flare
+    flare_ramp: float = 0.0  # s over which the speed and pitch references move
+    flare_tau_min: float = 0.8  # s: the exponential's time constant at the least
+    speed_rate: float = 0.0  # m/s^2: the approach speed reference's rate limit (0: none)
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ValueError(f"LandingGuidance.{f.name} must be a finite number, got {v!r}")
+        if (self.flare_tau_min <= 0 or self.approach_speed <= 0 or self.flare_height < 0
+                or self.flare_time < 0 or self.flare_ramp < 0 or self.speed_rate < 0):
+            raise ValueError("LandingGuidance: flare_tau_min and approach_speed must be > 0; "
+                             "flare_height, flare_time and flare_ramp >= 0")
+
+
+# the guidance of each landing task (tuned on the validation split, see baselines.tune)
+GUIDANCE: dict[str, LandingGuidance] = {
+    "Landing": LandingGuidance(),
+    "ForcedLanding": LandingGuidance(flare_speed=26.0, flare_time=2.5, flare_ramp=1.5,
+                                     speed_rate=0.5),
+}
 
 # the task features the guidance reads (besides the sink rate)
 _GUIDANCE_FEATURES = {
     "Stabilize": ("V - V_ref", "h - h_ref"),
     "Recovery": (),
-    "Landing": ("distance to go (north)",),
+    "Landing": ("distance to go (north)", "radar height"),
+    "ForcedLanding": ("distance to go (north)", "radar height", "cross-track error"),
 }
 # the EKF relinearises every JACOBIAN_PERIOD seconds (10 steps at 50 Hz)
 JACOBIAN_PERIOD = 0.2
+N_EKF = 16  # the EKF's states: the aircraft's 13, the wind (north, east, down)
+N_Z = 16  # its measurements: y (13), sink rate, ground speed, radar slant range
+_WRAP = (6, 8)  # heading and bank: innovations wrapped to [-pi, pi)
+_FD_STEP = 1e-6  # relative step of the Jacobians' central differences (as linearize)
+
+
+def ned_velocity_batch(x: np.ndarray) -> np.ndarray:
+    """NED velocity (n, 3) of states (n, 13): the body velocity turned by the attitude."""
+    u, v, w = x[:, S.U], x[:, S.V], x[:, S.W]
+    sph, cph = np.sin(x[:, S.PHI]), np.cos(x[:, S.PHI])
+    sth, cth = np.sin(x[:, S.THETA]), np.cos(x[:, S.THETA])
+    sps, cps = np.sin(x[:, S.PSI]), np.cos(x[:, S.PSI])
+    vn = cth * cps * u + (sph * sth * cps - cph * sps) * v + (cph * sth * cps + sph * sps) * w
+    ve = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
+    vd = -sth * u + sph * cth * v + cph * cth * w
+    return np.stack([vn, ve, vd], axis=1)
 
 
 class StateEstimator:
-    """EKF on the nonlinear model (13 states), measuring y (13) and the sink rate.
+    """Extended Kalman filters on the nonlinear model for n aircraft at once, each with
+    15 states (the 13 of the model and the north and east wind, a random walk).
 
-    ``sensors``: the env's sensor model (default the default env's); its noise and bias
-    make the measurement covariance. ``substeps``: RK4 steps per prediction, as the env.
+    Measurements (16): y (13), the sink rate, the ground speed (where the task observes
+    it: ``ground_speed``) and the radar altimeter's slant range h / (cos phi cos theta)
+    (``radar``: the landing tasks; used only while it has a return); the noise and bias of the env's sensor model make the measurement
+    covariance. The prediction integrates the model (``substeps`` RK4 steps, as the env)
+    in the estimated wind with the controls held over the step; the Jacobians (central
+    differences, every :data:`JACOBIAN_PERIOD` s) are discretised by the matrix
+    exponential. The update is the Joseph-form EKF update of filterpy's
+    ``ExtendedKalmanFilter``, row by row (the tests check it against filterpy's).
     """
 
     def __init__(
@@ -85,70 +147,154 @@ class StateEstimator:
         dt: float,
         sensors: SensorModel | None = None,
         substeps: int = 1,
+        radar: bool = False,
+        ground_speed: bool = False,
     ) -> None:
-        from filterpy.kalman import ExtendedKalmanFilter
-
         self.params = preset(preset_name)
         self.dt = dt
         self.substeps = substeps
-        self.kf = ExtendedKalmanFilter(dim_x=13, dim_z=14)
+        self.radar = radar
+        self.ground_speed = ground_speed
         sensors = sensors or sensor_model(EnvOptions(preset=preset_name))
+        self.sensors = sensors
         nominal = sensor_model(EnvOptions(preset=preset_name, sensor_noise=1.0))
-        var = sensors.noise_std[:14] ** 2 + sensors.bias_std[:14] ** 2
+        var = sensors.noise_std[:15] ** 2 + sensors.bias_std[:15] ** 2
         # near-perfect sensors: keep the innovation covariance invertible
-        floor = 1e-6 * (nominal.noise_std[:14] ** 2 + nominal.bias_std[:14] ** 2)
-        self.kf.R = np.diag(np.maximum(var, floor))
-        acc = np.array([1.5, 1.5, 1.5, 0.3, 0.3, 0.3, 0.05, 0.05, 0.05, 0.01, 0.01, 0.01, 2.0])
-        self.kf.Q = np.diag((acc * dt) ** 2)
+        floor = 1e-6 * (nominal.noise_std[:15] ** 2 + nominal.bias_std[:15] ** 2)
+        self.r_base = np.maximum(var, floor)
+        acc = np.array([1.5, 1.5, 1.5, 0.3, 0.3, 0.3, 0.05, 0.05, 0.05, 0.01, 0.01, 0.01, 2.0,
+                        WIND_WALK, WIND_WALK, WIND_WALK_DOWN])
+        self.Q = np.diag((acc * dt) ** 2)
         self._every = max(1, round(JACOBIAN_PERIOD / dt))
-        self._a = np.eye(13)
-        self._h = np.eye(13)
-        self._count = 0
+        self.resize(0)
 
-    def reset(self, y: np.ndarray) -> None:
-        x = np.zeros(13)
-        v, alpha, beta = y[0], y[1], y[2]
-        x[S.U] = v * math.cos(alpha) * math.cos(beta)
-        x[S.V] = v * math.sin(beta)
-        x[S.W] = v * math.sin(alpha) * math.cos(beta)
-        x[S.P], x[S.Q], x[S.R] = y[3], y[4], y[5]
-        x[S.PSI], x[S.THETA], x[S.PHI] = y[6], y[7], y[8]
-        x[S.XE], x[S.YE], x[S.ZE], x[S.OMEGA] = y[9], y[10], -y[11], y[12]
-        self.kf.x = x
-        self.kf.P = np.diag(np.r_[1, 1, 1, 0.01, 0.01, 0.01, 4, 4, 1, 0.01, 0.01, 0.01, 1.0])
-        self._count = 0
+    def resize(self, n: int) -> None:
+        """Hold n filters (all unstarted)."""
+        self.x = np.zeros((n, N_EKF))
+        self.P = np.zeros((n, N_EKF, N_EKF))
+        self._phi = np.tile(np.eye(N_EKF), (n, 1, 1))
+        self._h = np.zeros((n, N_Z, N_EKF))
+        self._count = np.zeros(n, dtype=np.int64)
 
-    def _jacobians(self, x: np.ndarray, u: np.ndarray) -> None:
-        lin = linearize(x, u, self.params)
-        self._a = expm(lin.A * self.dt)
-        # the sink rate vd = -s_th u + s_ph c_th v + c_ph c_th w (NED down velocity)
-        sph, cph = math.sin(x[S.PHI]), math.cos(x[S.PHI])
-        sth, cth = math.sin(x[S.THETA]), math.cos(x[S.THETA])
-        row = np.zeros(13)
-        row[S.U], row[S.V], row[S.W] = -sth, sph * cth, cph * cth
-        row[S.PHI] = cph * cth * x[S.V] - sph * cth * x[S.W]
-        row[S.THETA] = -cth * x[S.U] - sph * sth * x[S.V] - cph * sth * x[S.W]
-        self._h = np.vstack([lin.C, row])
+    @property
+    def n(self) -> int:
+        return len(self.x)
 
-    def step(self, y: np.ndarray, u_applied: np.ndarray) -> np.ndarray:
-        """Predict with the controls held over the last step, then update with y (14,)."""
-        kf = self.kf
-        if self._count % self._every == 0:
-            self._jacobians(kf.x, u_applied)
-        self._count += 1
-        kf.x = rk4_step(kf.x, u_applied, self.params, self.dt, self.substeps)
-        kf.P = self._a @ kf.P @ self._a.T + kf.Q
-        z = y[:14].copy()
-        hx = np.append(outputs(kf.x, u_applied, self.params), ned_velocity(kf.x)[2])
-        # wrap the heading and bank innovations
-        for k in (6, 8):
-            z[k] = hx[k] + (z[k] - hx[k] + math.pi) % (2 * math.pi) - math.pi
-        kf.update(z, HJacobian=lambda _x: self._h, Hx=lambda _x: hx)
-        return np.asarray(kf.x).copy()
+    def reset(self, rows: np.ndarray, z: np.ndarray) -> None:
+        """Start the filters ``rows`` from measurements z (len(rows), 16): air data to
+        body velocity, the rest as measured, no wind."""
+        x = np.zeros((len(rows), N_EKF))
+        v, alpha, beta = z[:, 0], z[:, 1], z[:, 2]
+        x[:, S.U] = v * np.cos(alpha) * np.cos(beta)
+        x[:, S.V] = v * np.sin(beta)
+        x[:, S.W] = v * np.sin(alpha) * np.cos(beta)
+        x[:, S.P], x[:, S.Q], x[:, S.R] = z[:, 3], z[:, 4], z[:, 5]
+        x[:, S.PSI], x[:, S.THETA], x[:, S.PHI] = z[:, 6], z[:, 7], z[:, 8]
+        x[:, S.XE], x[:, S.YE], x[:, S.ZE], x[:, S.OMEGA] = z[:, 9], z[:, 10], -z[:, 11], z[:, 12]
+        self.x[rows] = x
+        self.P[rows] = np.diag(np.r_[1, 1, 1, 0.01, 0.01, 0.01, 4, 4, 1, 0.01, 0.01, 0.01, 1.0,
+                                     WIND_INITIAL**2, WIND_INITIAL**2, WIND_INITIAL_DOWN**2])
+        self._count[rows] = 0
+
+    # ----------------------------------------------------------------- the model
+    def _wind(self, x: np.ndarray) -> np.ndarray:
+        return x[:, 13:16]
+
+    def propagate(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The prediction of states (m, 15) over one step with controls u (m, 7)."""
+        out = x.copy()
+        out[:, :13] = rk4_step(x[:, :13], u, self.params, self.dt, self.substeps,
+                               wind=self._wind(x))
+        return out
+
+    def measure(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The measurements (m, 16) the states (m, 15) predict."""
+        xs = x[:, :13]
+        vel = ned_velocity_batch(xs)
+        # beyond the beam the radar has no return; keep the prediction finite there
+        level = np.maximum(np.cos(xs[:, S.PHI]) * np.cos(xs[:, S.THETA]), 0.1)
+        slant = -xs[:, S.ZE] / level
+        return np.column_stack([outputs(xs, u, self.params, wind=self._wind(x)), vel[:, 2],
+                                np.hypot(vel[:, 0], vel[:, 1]), slant])
+
+    def jacobians(self, x: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(F (m, 15, 15), H (m, 16, 15)): the continuous state Jacobian and the
+        measurement Jacobian at states x (m, 15), by central differences."""
+        m = len(x)
+        h = _FD_STEP * np.maximum(1.0, np.abs(x))  # (m, 15)
+        pert = np.einsum("mj,jk->mjk", h, np.eye(N_EKF))  # row j perturbs state j
+        pts = np.concatenate([x[:, None, :] + pert, x[:, None, :] - pert], axis=1)
+        flat = pts.reshape(-1, N_EKF)
+        uu = np.repeat(u, 2 * N_EKF, axis=0)
+        f = np.zeros((len(flat), N_EKF))
+        f[:, :13] = derivatives(flat[:, :13], uu, self.params, wind=self._wind(flat))
+        g = self.measure(flat, uu)
+        f = f.reshape(m, 2, N_EKF, N_EKF)
+        g = g.reshape(m, 2, N_EKF, N_Z)
+        jf = ((f[:, 0] - f[:, 1]) / (2 * h[:, :, None])).transpose(0, 2, 1)
+        jg = ((g[:, 0] - g[:, 1]) / (2 * h[:, :, None])).transpose(0, 2, 1)
+        return jf, jg
+
+    def step(self, rows: np.ndarray, z: np.ndarray, u: np.ndarray,
+             radar_ok: np.ndarray) -> np.ndarray:
+        """Predict the filters ``rows`` with the controls u (m, 7) held over the last step,
+        then update them with z (m, 16); ``radar_ok`` (m,): the radar had a return.
+        Returns their aircraft states (m, 13)."""
+        x, P = self.x[rows], self.P[rows]
+        relin = rows[self._count[rows] % self._every == 0]
+        if len(relin):
+            jf, jh = self.jacobians(self.x[relin], u[np.isin(rows, relin)])
+            self._phi[relin] = expm(jf * self.dt)
+            self._h[relin] = jh
+        self._count[rows] += 1
+        phi, H = self._phi[rows], self._h[rows].copy()
+        x = self.propagate(x, u)
+        P = phi @ P @ phi.transpose(0, 2, 1) + self.Q
+        hx = self.measure(x, u)
+        zz = z.copy()
+        for k in _WRAP:
+            zz[:, k] = hx[:, k] + (zz[:, k] - hx[:, k] + math.pi) % (2 * math.pi) - math.pi
+        # what the task does not measure, or a radar without a return: no information
+        use_radar = radar_ok & self.radar
+        zz[~use_radar, 15] = hx[~use_radar, 15] = 0.0
+        H[~use_radar, 15, :] = 0.0
+        if not self.ground_speed:
+            zz[:, 14] = hx[:, 14] = 0.0
+            H[:, 14, :] = 0.0
+        R = np.tile(np.diag(np.r_[self.r_base, 1.0]), (len(rows), 1, 1))
+        radar = self.sensors.radar
+        scale = self.sensors.scale
+        r_std = scale * radar.noise_std(np.abs(z[:, 15]))
+        R[:, 15, 15] = np.maximum(r_std**2 + (scale * radar.bias_std) ** 2, 1e-8)
+        x, P = ekf_update(x, P, zz, hx, H, R)
+        self.x[rows], self.P[rows] = x, P
+        return x[:, :13].copy()
+
+
+def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, hx: np.ndarray, H: np.ndarray,
+               R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The Joseph-form EKF update (filterpy's ``ExtendedKalmanFilter.update``) of m filters:
+    x (m, nx), P (m, nx, nx), z and hx (m, nz), H (m, nz, nx), R (m, nz, nz)."""
+    Ht = H.transpose(0, 2, 1)
+    PHt = P @ Ht
+    Sinv = np.linalg.inv(H @ PHt + R)
+    K = PHt @ Sinv
+    x = x + np.einsum("mij,mj->mi", K, z - hx)
+    ikh = np.eye(x.shape[1]) - K @ H
+    P = ikh @ P @ ikh.transpose(0, 2, 1) + K @ R @ K.transpose(0, 2, 1)
+    return x, P
+
+
+# wind random walk (m/s per s) and its initial uncertainty (m/s)
+WIND_WALK = 0.0
+WIND_INITIAL = 1e-3
+WIND_WALK_DOWN = 3.0
+WIND_INITIAL_DOWN = 1.0
 
 
 class LQRController:
-    """Gain-scheduled LQR SAS with task guidance (SB3 ``predict`` interface).
+    """Gain-scheduled LQR SAS with task guidance (SB3 ``predict`` interface), for one
+    aircraft or a batch.
 
     Parameters
     ----------
@@ -159,16 +305,25 @@ class LQRController:
         The preset the env flies; the design trims and linearises it.
     dt : float
         The env's control step, s (the design discretises at it).
-    action_mode, controls, actuators, substeps, sensor_noise
+    action_mode, controls, actuators, substeps, sensor_noise, radar_altimeter
         The env options of those names (see :class:`alsr_gym.envs.batch.EnvOptions`):
         the actions are formed for that mode and control subset, the design drives only
-        those controls through those actuators, the EKF predicts with that many RK4 steps
-        and weighs its measurements by that sensor noise.
+        those controls through those actuators, the EKF predicts with that many RK4 steps,
+        weighs its measurements by that sensor noise and reads the radar altimeter where
+        the env has one.
+    guidance : LandingGuidance, optional
+        The landing tasks' guidance constants (default :data:`GUIDANCE`).
 
     :meth:`from_env` reads all of these from a made env. Raises ValueError for an option
     the env does not accept or a design the LQR cannot make (a control subset that cannot
     stabilise the task's regulated states).
+
+    ``predict`` takes one observation (k,) or a batch (n, k): row i is aircraft i, with
+    its own estimator and guidance state, restarted where ``episode_start[i]`` is set (or
+    by :meth:`reset`, which restarts every row); a batch of another size starts afresh.
     """
+
+    batched = True
 
     def __init__(
         self,
@@ -182,6 +337,8 @@ class LQRController:
         actuators: bool = True,
         substeps: int = 1,
         sensor_noise: float = 1.0,
+        radar_altimeter: bool = True,
+        guidance: LandingGuidance | None = None,
     ) -> None:
         if estimator not in ("ekf", "none"):
             raise ValueError(f"estimator must be 'ekf' or 'none', got {estimator!r}")
@@ -192,6 +349,8 @@ class LQRController:
             )
         if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not dt > 0:
             raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
+        if guidance is not None and not isinstance(guidance, LandingGuidance):
+            raise TypeError(f"guidance must be a LandingGuidance, got {guidance!r}")
         opts = EnvOptions(
             task=task,
             preset=preset_name,
@@ -201,6 +360,7 @@ class LQRController:
             controls=None if controls is None else tuple(controls),
             actuators=actuators,
             sensor_noise=sensor_noise,
+            radar_altimeter=radar_altimeter,
         )
         self.task = task
         self.options = opts
@@ -208,23 +368,45 @@ class LQRController:
         self.sched = schedule(
             task, preset_name, dt, None if controls is None else self.controls, actuators
         )
+        # the engine-out flare has its own gains (the height regulated)
+        self.sched_flare = (
+            schedule(FLARE, preset_name, dt, None if controls is None else self.controls,
+                     actuators)
+            if task == "ForcedLanding" else None
+        )
+        self.guidance = guidance or GUIDANCE.get(task, LandingGuidance())
+        # the power-off glides' ratios (horizontal over vertical speed) at the design
+        # speeds, for the engine-out approach (increasing up to their best)
+        xt = np.stack([p.x_trim for p in self.sched.points])
+        vel = ned_velocity_batch(xt)
+        ratio = np.hypot(vel[:, 0], vel[:, 1]) / np.maximum(vel[:, 2], 1e-6)
+        best = int(np.argmax(ratio))
+        self._glide_ratio = ratio[: best + 1]
+        self._glide_speed = self.sched.speeds[: best + 1]
         self.observation = observation_scaling(opts)
         # the task features the guidance reads, by name (the measured sink rate is one)
         self._sink = self.observation.feature_index("sink rate")
         self._feature = {
             name: self.observation.feature_index(name) for name in _GUIDANCE_FEATURES[task]
         }
+        # the ground speed and radar height, where the task observes them
+        names = self.observation.feature_names
+        self._gspeed = names.index("ground speed") if "ground speed" in names else None
+        self._radar = names.index("radar height") if "radar height" in names else None
         self.actions = action_scaling(opts)
         self.dt = dt
         self.nominal_omega = preset(preset_name).rotor.nominal_speed
+        sensors = sensor_model(opts)
+        self._radar_range = sensors.radar.max_range
         self.estimator = (
-            StateEstimator(preset_name, dt, sensor_model(opts), substeps)
+            StateEstimator(preset_name, dt, sensors, substeps,
+                           radar=self._radar is not None and radar_altimeter,
+                           ground_speed=self._gspeed is not None)
             if estimator == "ekf"
             else None
         )
         self.name = "LQR + EKF" if estimator == "ekf" else "LQR (full state)"
-        self._true_state: np.ndarray | None = None
-        self.reset()
+        self._resize(0)
 
     @classmethod
     def for_task(
@@ -235,15 +417,15 @@ class LQRController:
     @classmethod
     def from_env(cls, env: Any, estimator: str = "ekf") -> LQRController:
         """The controller for a made env: its task, preset, control rate, substeps, action
-        mode, control subset, actuators and sensor noise.
+        mode, control subset, actuators, sensor noise and radar altimeter.
 
         Parameters
         ----------
         env : gymnasium.Env or EnvOptions
             ``gym.make("ALSR/...", ...)``, possibly wrapped by wrappers that keep its
             observations and actions (the time limit, the checkers, episode statistics),
-            or its options (``env.unwrapped.options``; one controller per env of a vector
-            env: ``from_env(venv.options)``).
+            or its options (``env.unwrapped.options``; a vector env's options
+            ``venv.options`` give the controller of all its envs, one row each).
         estimator : {"ekf", "none"}
 
         Raises
@@ -251,8 +433,8 @@ class LQRController:
         TypeError
             ``env`` is not an ALSR env.
         ValueError
-            A vector env of several envs (one controller flies one aircraft), a wrapper
-            that changes the observations or actions, or a design the LQR cannot make.
+            A vector env object (pass its ``options``), a wrapper that changes the
+            observations or actions, or a design the LQR cannot make.
         """
         import gymnasium as gym
 
@@ -261,8 +443,9 @@ class LQRController:
             n = getattr(env, "num_envs", getattr(getattr(env, "unwrapped", None), "num_envs", 1))
             if n != 1:
                 raise ValueError(
-                    f"LQRController.from_env: a vector env of {n} envs; one controller flies "
-                    "one aircraft: make one per env with LQRController.from_env(venv.options)"
+                    f"LQRController.from_env: a vector env of {n} envs; build the controller "
+                    "of all its envs from its options, LQRController.from_env(venv.options), "
+                    "and call predict on the batch of observations"
                 )
             e = env
             while isinstance(e, gym.Wrapper):
@@ -287,66 +470,160 @@ class LQRController:
                 actuators=opts.actuators,
                 substeps=opts.substeps,
                 sensor_noise=opts.sensor_noise,
+                radar_altimeter=opts.radar_altimeter,
             )
         except ValueError as err:
             raise ValueError(f"LQRController.from_env: {err}") from None
 
+    # ------------------------------------------------------------------ state
+    def _resize(self, n: int) -> None:
+        self._n = n
+        self._started = np.zeros(n, dtype=np.bool_)
+        self._u_env_trim = np.zeros((n, 7))
+        self._flaring = np.zeros(n, dtype=np.bool_)
+        self._flare_t = np.zeros(n)  # s since the flare started
+        self._flare_h = np.zeros(n)  # the flare's height reference
+        self._flare_tau = np.ones(n)  # its time constant
+        self._pitch_offset = np.zeros(n)
+        self._psi_offset = np.zeros(n)
+        # the engine-out approach plan (ForcedLanding)
+        self._started_plan = np.zeros(n, dtype=np.bool_)
+        self._speed_started = np.zeros(n, dtype=np.bool_)
+        self._v_cmd = np.zeros(n)
+        self._plan_speed = np.zeros(n)
+        self._plan_slope = np.zeros(n)
+        self._plan_cross = np.zeros(n)
+        self._plan_to_go = np.ones(n)
+        self._true_state: np.ndarray | None = None
+        if self.estimator is not None:
+            self.estimator.resize(n)
+
     def reset(self) -> None:
-        self._started = False
-        self._u_env_trim: np.ndarray | None = None
-        self._last_act: np.ndarray | None = None
-        self._flaring = False
+        """Restart every row (the next ``predict`` starts new episodes)."""
+        self._started[:] = False
+        self._flaring[:] = False
+        self._started_plan[:] = False
+        self._speed_started[:] = False
         self._true_state = None
 
     def update_info(self, info: dict[str, Any]) -> None:
-        """Receives each step's info; the full-state variant reads ``info["state"]``."""
-        self._true_state = np.asarray(info["state"])
+        """Receives each step's info; the full-state variant reads ``info["state"]``
+        ((13,) or (n, 13))."""
+        self._true_state = np.atleast_2d(np.asarray(info["state"], dtype=float))
 
     # ------------------------------------------------------------------ helpers
-    def _unscale(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _measurements(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                      np.ndarray]:
+        """(z (n, 16), actuator positions (n, 7), features (n, 6), radar return (n,))."""
         y, act, feat = self.observation.decode(obs)
-        # the measured sink rate sits among the task features (see the env docs)
-        sink = feat[self._sink]
-        return np.append(y, sink), act, feat
+        n = len(obs)
+        # the measured sink rate, ground speed and radar sit among the task features
+        gs = feat[:, self._gspeed] if self._gspeed is not None else np.zeros(n)
+        radar = feat[:, self._radar] if self._radar is not None else np.zeros(n)
+        ok = (radar < self._radar_range - 0.5) if self._radar is not None else np.zeros(n, bool)
+        z = np.column_stack([y, feat[:, self._sink], gs, radar])
+        return z, act, feat, ok
 
-    def _state(self, y: np.ndarray, act: np.ndarray) -> np.ndarray:
+    def _state(self, z: np.ndarray, act: np.ndarray, new: np.ndarray,
+               radar_ok: np.ndarray) -> np.ndarray:
         if self.estimator is None:
-            if self._true_state is None:
+            if self._true_state is None or len(self._true_state) != self._n:
                 raise RuntimeError("the full-state LQR needs update_info(info) each step")
             x = self._true_state.copy()
             # the controller works with the heading relative to the reference, as observed
-            x[S.PSI] = y[6] if self._psi_offset is None else x[S.PSI] - self._psi_offset
+            x[:, S.PSI] = np.where(new, z[:, 6], x[:, S.PSI] - self._psi_offset)
             return x
-        if not self._started:
-            self.estimator.reset(y)
-            return np.asarray(self.estimator.kf.x).copy()
-        return self.estimator.step(y, act)
+        est = self.estimator
+        x = np.empty((self._n, 13))
+        rows_new, rows_old = np.flatnonzero(new), np.flatnonzero(~new)
+        if len(rows_new):
+            est.reset(rows_new, z[rows_new])
+            x[rows_new] = est.x[rows_new, :13]
+        if len(rows_old):
+            x[rows_old] = est.step(rows_old, z[rows_old], act[rows_old], radar_ok[rows_old])
+        return x
 
     def _references(
-        self, x: np.ndarray, y: np.ndarray, feat: np.ndarray
-    ) -> tuple[float, float, float, float, float]:
-        """(V_ref, h_ref, psi_ref, y_ref, omega_ref)."""
-        h = -x[S.ZE]
+        self, x: np.ndarray, z: np.ndarray, feat: np.ndarray, radar_ok: np.ndarray
+    ) -> tuple[np.ndarray, ...]:
+        """(V_ref, h_ref, psi_ref, y_ref, omega_ref), each (n,)."""
+        n = self._n
+        h = -x[:, S.ZE]
+        omega = np.full(n, self.nominal_omega)
+        zero = np.zeros(n)
         if self.task == "Stabilize":
-            v_ref = y[0] - feat[self._feature["V - V_ref"]]
-            h_ref = y[11] - feat[self._feature["h - h_ref"]]
-            return v_ref, h_ref, 0.0, x[S.YE], self.nominal_omega
+            v_ref = z[:, 0] - feat[:, self._feature["V - V_ref"]]
+            h_ref = z[:, 11] - feat[:, self._feature["h - h_ref"]]
+            return v_ref, h_ref, zero, x[:, S.YE], omega
         if self.task == "Recovery":
-            v = float(np.linalg.norm(x[:3]))
-            return float(np.clip(v, 38.0, 70.0)), h, x[S.PSI], x[S.YE], self.nominal_omega
-        # landing: glide path to the mark, then the flare
-        to_go = feat[self._feature["distance to go (north)"]]
-        if h > FLARE_HEIGHT and not self._flaring:
-            v_ref = APPROACH_SPEED
-            # the glide path aims short of the mark by the flare's float
-            h_ref = math.tan(GLIDE) * max(to_go - AIM_SHORT, 0.0) + FLARE_HEIGHT * 0.5
-            h_ref = max(h_ref, FLARE_HEIGHT * 0.5)
+            v = np.linalg.norm(x[:, :3], axis=1)
+            return np.clip(v, 38.0, 70.0), h, x[:, S.PSI], x[:, S.YE], omega
+        # landing: the approach path to the mark, then the flare
+        g = self.guidance
+        to_go = feat[:, self._feature["distance to go (north)"]]
+        # the height above the ground: the radar's (slant range levelled) where it has a
+        # return, else the estimate's
+        level = np.cos(x[:, S.PHI]) * np.cos(x[:, S.THETA])
+        h_agl = h if self.estimator is None else np.where(
+            radar_ok, feat[:, self._feature["radar height"]] * level, h
+        )
+        sink = np.maximum(z[:, 13], 1e-3)
+        ttd = h_agl / sink
+        start = ~self._flaring & ((h_agl <= g.flare_height) | (ttd <= g.flare_time))
+        if start.any():
+            self._flaring |= start
+            self._flare_t[start] = 0.0
+            self._flare_h[start] = h_agl[start]
+            self._flare_tau[start] = np.maximum(ttd[start], g.flare_tau_min)
+        fl = self._flaring
+        ramp = np.clip(self._flare_t / g.flare_ramp, 0.0, 1.0) if g.flare_ramp > 0 else 1.0
+        self._pitch_offset = np.where(fl, ramp * g.flare_pitch, 0.0)
+        if self.task == "ForcedLanding":
+            approach, slope, y_path = self._glide_plan(x, to_go, h, feat)
         else:
-            self._flaring = True
-            v_ref = FLARE_SPEED
-            # exponential flare: sink rate proportional to height above FLARE_TARGET
-            h_ref = FLARE_TARGET + (h - FLARE_TARGET) * math.exp(-self.dt / FLARE_TAU)
-        return v_ref, h_ref, 0.0, 0.0, self.nominal_omega
+            approach, slope, y_path = np.full(n, g.approach_speed), math.tan(GLIDE), zero
+        if g.speed_rate > 0:
+            # from the airspeed at the start towards the approach speed, rate-limited
+            new = ~self._speed_started
+            self._v_cmd[new] = z[new, 0]
+            self._speed_started[:] = True
+            step = g.speed_rate * self.dt
+            self._v_cmd = self._v_cmd + np.clip(approach - self._v_cmd, -step, step)
+            approach = self._v_cmd
+        v_ref = np.where(fl, approach + ramp * (g.flare_speed - approach), approach)
+        # the approach path aims short of the mark by the flare's float
+        h_path = np.maximum(slope * np.maximum(to_go - g.aim_short, 0.0)
+                            + g.flare_height * 0.5, g.flare_height * 0.5)
+        # the flare's height reference, one step along its exponential
+        decay = np.exp(-self.dt / self._flare_tau)
+        self._flare_h = np.where(fl, g.flare_target + (self._flare_h - g.flare_target) * decay,
+                                 self._flare_h)
+        self._flare_t = np.where(fl, self._flare_t + self.dt, self._flare_t)
+        # the controller regulates its own height estimate: shift the flare's reference
+        # by the estimate's offset from the measured height above the ground
+        h_ref = np.where(fl, self._flare_h + (h - h_agl), h_path)
+        return v_ref, h_ref, zero, y_path, omega
+
+    def _glide_plan(self, x: np.ndarray, to_go: np.ndarray, h: np.ndarray,
+                    feat: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The engine-out approach of each row: (glide speed, path slope, cross-track
+        reference y_e). Energy guidance: at every step, the glide ratio that reaches the
+        aim point from here (clipped to what the power-off trims reach) and the speed
+        whose trimmed glide has it; laterally, the straight line from the start to the
+        mark."""
+        g = self.guidance
+        cross = feat[:, self._feature["cross-track error"]]
+        new = ~self._started_plan
+        if new.any():
+            self._plan_cross[new] = cross[new]
+            self._plan_to_go[new] = np.maximum(to_go[new], 1.0)
+            self._started_plan[new] = True
+        lo, hi = self._glide_ratio[0], self._glide_ratio[-1]
+        ratio = np.clip((to_go - g.aim_short) / np.maximum(h, 1.0), lo, hi)
+        speed = np.interp(ratio, self._glide_ratio, self._glide_speed)
+        # the cross-track error shrinks in proportion to the distance to go
+        wanted = self._plan_cross * np.clip(to_go / self._plan_to_go, 0.0, 1.0)
+        return speed, 1.0 / ratio, x[:, S.YE] + cross - wanted
 
     # -------------------------------------------------------------- interface
     def predict(
@@ -357,41 +634,57 @@ class LQRController:
         deterministic: bool = True,
     ) -> tuple[np.ndarray, Any]:
         obs = np.asarray(obs, dtype=float)
-        if obs.ndim == 2:
-            acts = [self.predict(o, None, None, deterministic)[0] for o in obs]
-            return np.array(acts), state
-        if episode_start is not None and np.any(episode_start) and self._started:
-            self.reset()
-        y, act, feat = self._unscale(obs)
-        if not self._started:
-            self._u_env_trim = act.copy()
-            self._psi_offset = None if self._true_state is None else self._true_state[S.PSI] - y[6]
-        x = self._state(y, act)
-        self._started = True
-        v_ref, h_ref, psi_ref, y_ref, om_ref = self._references(x, y, feat)
-        k, x_trim, u_trim = self.sched.at(v_ref)
-        z = x[_IDX] * _SIGN
-        z_ref = x_trim[_IDX] * _SIGN
-        z_ref[8] = psi_ref  # heading
-        z_ref[9] = h_ref  # altitude
-        z_ref[10] = y_ref  # cross-track position
-        z_ref[11] = om_ref
+        single = obs.ndim == 1
+        obs2 = np.atleast_2d(obs)
+        n = len(obs2)
+        if n != self._n:
+            true = self._true_state
+            self._resize(n)
+            self._true_state = true
+        if episode_start is not None:
+            restart = np.broadcast_to(np.asarray(episode_start, dtype=np.bool_), (n,))
+            self._started &= ~restart
+            self._flaring &= ~restart
+            self._started_plan &= ~restart
+            self._speed_started &= ~restart
+        z, act, feat, radar_ok = self._measurements(obs2)
+        new = ~self._started
+        if new.any():
+            self._u_env_trim[new] = act[new]
+            if self._true_state is not None and len(self._true_state) == n:
+                self._psi_offset[new] = self._true_state[new, S.PSI] - z[new, 6]
+        x = self._state(z, act, new, radar_ok)
+        self._started[:] = True
+        v_ref, h_ref, psi_ref, y_ref, om_ref = self._references(x, z, feat, radar_ok)
+        k, x_trim, u_trim = self.sched.at_many(v_ref)
+        if self.sched_flare is not None and self._flaring.any():
+            k_flare, _, _ = self.sched_flare.at_many(v_ref)
+            k = np.where(self._flaring[:, None, None], k_flare, k)
+        zs = x[:, _IDX] * _SIGN
+        z_ref = x_trim[:, _IDX] * _SIGN
+        z_ref[:, 8] = psi_ref  # heading
+        z_ref[:, 9] = h_ref  # altitude
+        z_ref[:, 10] = y_ref  # cross-track position
+        z_ref[:, 11] = om_ref
         v_min = float(self.sched.speeds[0])
-        if v_ref < v_min:
-            z_ref[0] += v_ref - v_min  # slower than the slowest trim: a speed offset
-        if self.task == "Landing" and self._flaring:
-            z_ref[7] += FLARE_PITCH  # nose up: the rotor tilts back, arrests the sink
-        dz = z - z_ref
-        dz[8] = (dz[8] + math.pi) % (2 * math.pi) - math.pi
+        # slower than the slowest trim: a speed offset
+        z_ref[:, 0] += np.minimum(v_ref - v_min, 0.0)
+        if self.task in GUIDANCE:
+            z_ref[:, 7] += self._pitch_offset  # nose up in the flare
+        dz = zs - z_ref
+        dz[:, 8] = (dz[:, 8] + math.pi) % (2 * math.pi) - math.pi
         da = act - u_trim
-        cmd = u_trim - k @ np.concatenate([dz, da])
-        if self.task == "Recovery" and x[S.OMEGA] < 0.9 * self.nominal_omega:
+        cmd = u_trim - np.einsum("nij,nj->ni", k, np.concatenate([dz, da], axis=1))
+        if self.task == "Recovery":
             # rotor-speed protection: less collective spins the rotor up
-            cmd[C.THETA0] = min(cmd[C.THETA0], u_trim[C.THETA0] - 2 * _DEG)
-        assert self._u_env_trim is not None
+            low = x[:, S.OMEGA] < 0.9 * self.nominal_omega
+            cap = u_trim[:, C.THETA0] - 2 * _DEG
+            cmd[:, C.THETA0] = np.where(low, np.minimum(cmd[:, C.THETA0], cap),
+                                        cmd[:, C.THETA0])
         # delta mode: about the episode's trim, as the actuators sat at the start
-        action = self.actions.encode(cmd, self._u_env_trim)
-        return np.clip(action, -1.0, 1.0).astype(np.float32), state
+        action = np.clip(self.actions.encode(cmd, self._u_env_trim), -1.0, 1.0)
+        action = action.astype(np.float32)
+        return (action[0] if single else action), state
 
 
-__all__ = ["FLARE_HEIGHT", "NZ", "LQRController", "StateEstimator"]
+__all__ = ["GUIDANCE", "NZ", "LQRController", "LandingGuidance", "StateEstimator", "ekf_update"]

@@ -44,6 +44,12 @@ _SIGN = np.array([1, 1, 1, 1, 1, 1, 1, 1, 1, -1, 1, 1], dtype=float)  # h = -z_e
 NZ = len(DESIGN_STATES)
 GRID = (34.0, 39.0, 44.0, 49.0, 53.0, 58.0, 63.0, 68.0, 75.0)
 LANDING_GRID = (34.0, 38.0, 42.0, 46.0, 50.0, 55.0, 60.0)
+# the engine-out landing: power-off glides (the slowest that trims is about 30 m/s)
+FORCED_LANDING_GRID = (30.0, 34.0, 38.0, 42.0, 46.0, 50.0, 54.0, 58.0)
+# the engine-out flare's design (its own gains on the same power-off trims)
+FLARE = "ForcedLanding flare"
+GRIDS = {"Landing": LANDING_GRID, "ForcedLanding": FORCED_LANDING_GRID,
+         FLARE: FORCED_LANDING_GRID}
 
 # Bryson's rule: the largest acceptable deviation of each design state, per task
 # (inf: not regulated). SI units.
@@ -93,6 +99,17 @@ MAX_DEVIATION: dict[str, tuple[float, ...]] = {
         4.0,
     ),
 }
+# The engine-out landing: the approach leaves the height free (a glider manages its
+# energy by its speed, which the guidance picks: flying slower to climb back to a path
+# would steepen the glide) and holds the rotor speed tighter (without thrust the
+# collective trades rotor speed for pitch); the flare regulates the height as Landing.
+MAX_DEVIATION["ForcedLanding"] = tuple(
+    math.inf if i == 9 else (1.0 if i == 11 else v)
+    for i, v in enumerate(MAX_DEVIATION["Landing"])
+)
+MAX_DEVIATION[FLARE] = tuple(
+    1.0 if i == 11 else v for i, v in enumerate(MAX_DEVIATION["Landing"])
+)
 # the largest acceptable command deviation: rudder, elevons, thrust, theta_0, A1, B1
 MAX_COMMAND = (15 * _DEG, 15 * _DEG, 15 * _DEG, 300.0, 2 * _DEG, 2 * _DEG, 2 * _DEG)
 
@@ -219,8 +236,13 @@ def design(
         closed loop of the regulated states is not stable.
     """
     cols = list(range(len(C))) if controls is None else sorted(controls)
-    gamma = -7 * _DEG if task == "Landing" else 0.0
-    tr = trim(params, airspeed, gamma).raise_if_failed()
+    if task in ("ForcedLanding", FLARE):
+        # engine out: the power-off glide, and no thrust to drive
+        tr = trim(params, airspeed, power_off=True).raise_if_failed()
+        cols = [c for c in cols if c != C.THRUST]
+    else:
+        gamma = -7 * _DEG if task == "Landing" else 0.0
+        tr = trim(params, airspeed, gamma).raise_if_failed()
     lin = linearize(tr.x, tr.u, params)
     ad, bd = design_model(lin, dt, actuators)
     q = np.zeros((NZ + 7, NZ + 7))
@@ -278,13 +300,34 @@ class GainSchedule:
 
     def at(self, airspeed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(K (7, 19), x_trim (13,), u_trim (7,)) interpolated at ``airspeed`` (m/s)."""
-        k, f = self._weights(airspeed)
-        p0, p1 = self.points[k], self.points[k + 1]
+        k, x, u = self.at_many(np.array([airspeed], dtype=float))
+        return k[0], x[0], u[0]
+
+    def at_many(self, airspeeds: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`at` for a batch of airspeeds (n,): K (n, 7, 19), x_trim (n, 13),
+        u_trim (n, 7)."""
+        v = self.speeds
+        s = np.clip(np.asarray(airspeeds, dtype=float), v[0], v[-1])
+        k = np.clip(np.searchsorted(v, s) - 1, 0, len(v) - 2)
+        f = (s - v[k]) / (v[k + 1] - v[k])
+        gains, xs, us = self._stacked()
+        g = 1.0 - f
         return (
-            (1 - f) * p0.K + f * p1.K,
-            (1 - f) * p0.x_trim + f * p1.x_trim,
-            (1 - f) * p0.u_trim + f * p1.u_trim,
+            g[:, None, None] * gains[k] + f[:, None, None] * gains[k + 1],
+            g[:, None] * xs[k] + f[:, None] * xs[k + 1],
+            g[:, None] * us[k] + f[:, None] * us[k + 1],
         )
+
+    def _stacked(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        cached = self.__dict__.get("_stack")
+        if cached is None:
+            cached = (
+                np.stack([p.K for p in self.points]),
+                np.stack([p.x_trim for p in self.points]),
+                np.stack([p.u_trim for p in self.points]),
+            )
+            object.__setattr__(self, "_stack", cached)  # frozen: a derived cache
+        return cached
 
     def closed_loop_check(
         self, params: AircraftParams, airspeed: float, regulated: bool = False
@@ -316,7 +359,7 @@ def schedule(
     (``actuators``: the env option of that name). Raises ValueError where no stable
     design exists (see :func:`design`)."""
     params = preset(preset_name)
-    grid = LANDING_GRID if task == "Landing" else GRID
+    grid = GRIDS.get(task, GRID)
     act = env_actuators(preset_name, actuators)
     cols = None if controls is None else tuple(sorted(controls))
     points = tuple(design(params, task, v, dt, cols, act) for v in grid)

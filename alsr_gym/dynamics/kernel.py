@@ -568,6 +568,15 @@ def outputs_one(
 
 
 @nb.njit(cache=True, error_model="numpy")
+def outputs_batch(
+    x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, y: np.ndarray
+) -> None:
+    """Batch loop of :func:`outputs_one`: x (N, 13), u (N, 7), wind (N, 3) -> y (N, 13)."""
+    for i in range(x.shape[0]):
+        outputs_one(x[i], u[i], wind[i], pv, y[i])
+
+
+@nb.njit(cache=True, error_model="numpy")
 def derivatives_batch(
     x: np.ndarray,
     u: np.ndarray,

@@ -142,8 +142,7 @@ def outputs(
     pv = _check_params(params)
     xb, ub, wb, single = _prepare(x, u, wind)
     y = np.empty((xb.shape[0], N_OUTPUTS))
-    for i in range(xb.shape[0]):
-        kernel.outputs_one(xb[i], ub[i], wb[i], pv, y[i])
+    kernel.outputs_batch(xb, ub, wb, pv, y)
     return y[0] if single else y
 
 

@@ -196,11 +196,12 @@ class ObservationScaling:
 
     def decode(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Physical (y (13,), actuator positions (7,), task features (6,)) of one
-        observation (26,); values the env clipped stay clipped."""
+        observation (26,), or of a batch (n, 26) row by row; values the env clipped stay
+        clipped."""
         n = self.n_outputs
-        y = obs[:n] * self.output_scale + self.output_center
-        act = obs[n : n + 7] * self.actuator_scale + self.actuator_center
-        feat = obs[n + 7 : n + 7 + N_FEATURES] * self.feature_scale
+        y = obs[..., :n] * self.output_scale + self.output_center
+        act = obs[..., n : n + 7] * self.actuator_scale + self.actuator_center
+        feat = obs[..., n + 7 : n + 7 + N_FEATURES] * self.feature_scale
         return y, act, feat
 
 
@@ -251,8 +252,8 @@ class ActionScaling:
 
     def encode(self, command: np.ndarray, trim: np.ndarray) -> np.ndarray:
         """The action (k,), unclipped, that commands ``command`` (7,) on the driven
-        controls."""
-        return ((command - self.offset(trim)) / self.scale)[list(self.indices)]
+        controls (batches (n, 7) row by row, ``trim`` (n, 7) or (7,))."""
+        return ((command - self.offset(trim)) / self.scale)[..., list(self.indices)]
 
     def decode(self, action: np.ndarray, trim: np.ndarray) -> np.ndarray:
         """The commands (7,) of an action (k,) before the position limits, as the env

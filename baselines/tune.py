@@ -1,0 +1,142 @@
+"""Tune the landing guidance on the validation split (Optuna, TPE sampler, seeded).
+
+    python -m baselines.tune --task Landing --trials 120 --cases 60 --out results/lqr
+
+Each trial flies the LQR + EKF with one :class:`~baselines.controller.LandingGuidance`
+over ``--cases`` cases of the v1 validation split at light and moderate turbulence (one
+batch: :func:`alsr_gym.evaluation.evaluate_batch`) and scores the mean success rate (the
+mean touchdown score breaks ties). The test split is never flown. Writes
+``guidance_<task>.json`` (the best constants, the study's budget, seed and wall clock,
+the command) and ``guidance_<task>.md`` (the ten best trials); the constants shipped in
+:data:`baselines.controller.GUIDANCE` are that file's. Needs the ``tune`` extra (optuna).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from alsr_gym.evaluation import evaluate_batch
+
+from .controller import GUIDANCE, LandingGuidance, LQRController
+
+_DEG = math.pi / 180.0
+LEVELS = ("light", "moderate")
+# the search space: (low, high) per constant, per task
+_LANDING: dict[str, tuple[float, float]] = {
+    "approach_speed": (34.0, 46.0),
+    "aim_short": (0.0, 160.0),
+    "flare_time": (0.0, 4.0),
+    "flare_height": (1.0, 12.0),
+    "flare_target": (-3.0, 0.0),
+    "flare_speed": (22.0, 36.0),
+    "flare_pitch": (0.0, 12 * _DEG),
+    "flare_ramp": (0.0, 3.0),
+    "flare_tau_min": (0.4, 3.0),
+}
+SPACES: dict[str, dict[str, tuple[float, float]]] = {
+    "Landing": _LANDING,
+    # engine out: the speed is the guidance's (energy), the aim may lie past the mark,
+    # the glide speed reference's rate limit is searched too
+    "ForcedLanding": {**_LANDING, "aim_short": (-200.0, 160.0), "speed_rate": (0.2, 4.0)},
+}
+
+
+def score(task: str, guidance: LandingGuidance, cases: int, estimator: str = "ekf",
+          split: str = "validation") -> tuple[float, dict[str, float]]:
+    """Mean success over :data:`LEVELS` on ``cases`` cases of a v1 split, and per level."""
+    ctrl = LQRController(task, estimator, guidance=guidance)
+    res = evaluate_batch(ctrl, task, LEVELS, cases, set_version="v1", split=split)
+    per = {lv: float(np.mean([r["success"] for r in res[k * cases:(k + 1) * cases]]))
+           for k, lv in enumerate(LEVELS)}
+    # ties: the closer the failed touchdowns came (return per episode, scaled small)
+    tie = 1e-5 * float(np.mean([r["return"] for r in res]))
+    return float(np.mean(list(per.values()))) + tie, per
+
+
+def study(task: str, trials: int, cases: int, seed: int, estimator: str) -> Any:
+    import optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=min(20, trials))
+    st = optuna.create_study(direction="maximize", sampler=sampler)
+    shipped = asdict(GUIDANCE.get(task, LandingGuidance()))
+    st.enqueue_trial({k: v for k, v in shipped.items() if k in SPACES[task]})  # shipped first
+    t0 = time.perf_counter()
+
+    def objective(trial: Any) -> float:
+        g = LandingGuidance(**{k: trial.suggest_float(k, lo, hi)
+                               for k, (lo, hi) in SPACES[task].items()})
+        value, per = score(task, g, cases, estimator)
+        trial.set_user_attr("per_level", per)
+        done = trial.number + 1
+        elapsed = time.perf_counter() - t0
+        best = max(value, st.best_value if done > 1 else value)
+        print(f"tune {task}: trial {done}/{trials} success {per} (best {best:.3f}; "
+              f"{elapsed / 60:.1f} min, about {elapsed / done * (trials - done) / 60:.1f} "
+              "min left)", flush=True)
+        return value
+
+    st.optimize(objective, n_trials=trials)
+    return st
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="baselines.tune", description=__doc__.splitlines()[0])
+    p.add_argument("--task", default="Landing", choices=sorted(GUIDANCE))
+    p.add_argument("--trials", type=int, default=120)
+    p.add_argument("--cases", type=int, default=60, help="validation cases per level")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--estimator", default="ekf", choices=("ekf", "none"))
+    p.add_argument("--out", default="results/lqr")
+    args = p.parse_args(argv)
+    if args.trials < 1 or not 1 <= args.cases <= 1000:
+        p.error("--trials must be >= 1 and --cases in [1, 1000]")
+    try:
+        import optuna  # noqa: F401
+    except ImportError:
+        p.error("needs optuna: pip install 'alsr-gym[tune]'")
+    t0 = time.perf_counter()
+    st = study(args.task, args.trials, args.cases, args.seed, args.estimator)
+    wall = time.perf_counter() - t0
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    best = st.best_trial
+    record = {
+        "task": args.task,
+        "guidance": best.params,
+        "validation_success": best.user_attrs["per_level"],
+        "objective": best.value,
+        "study": {"sampler": "TPE", "seed": args.seed, "trials": args.trials,
+                  "cases_per_level": args.cases, "levels": list(LEVELS),
+                  "estimator": args.estimator, "split": "v1 validation"},
+        "wall_clock_s": round(wall, 1),
+        "command": "python -m baselines.tune " + " ".join(argv if argv is not None
+                                                         else sys.argv[1:]),
+    }
+    (out / f"guidance_{args.task.lower()}.json").write_text(json.dumps(record, indent=1) + "\n")
+    ranked = sorted((t for t in st.trials if t.value is not None), key=lambda t: -t.value)
+    md = [f"# {args.task} guidance: the ten best of {args.trials} trials", "",
+          f"TPE (seed {args.seed}), LQR + {args.estimator}, {args.cases} v1 validation cases "
+          f"per level; {wall / 60:.1f} min. `{record['command']}`", "",
+          "| trial | " + " | ".join(LEVELS) + " | " + " | ".join(SPACES[args.task]) + " |",
+          "|---" * (1 + len(LEVELS) + len(SPACES[args.task])) + "|"]
+    for t in ranked[:10]:
+        per = t.user_attrs["per_level"]
+        md.append(f"| {t.number} | " + " | ".join(f"{100 * per[lv]:.0f} %" for lv in LEVELS)
+                  + " | " + " | ".join(f"{t.params[k]:.3g}" for k in SPACES[args.task]) + " |")
+    (out / f"guidance_{args.task.lower()}.md").write_text("\n".join(md) + "\n")
+    print(f"best: {best.params} -> {best.user_attrs['per_level']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
