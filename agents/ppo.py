@@ -273,9 +273,12 @@ def train(
         sb3_state.load_optimizer(model.policy.optimizer, ck)
         model.num_timesteps = ck.num_timesteps
         model._n_updates = int(ck.manifest.get("n_updates", 0))
+    from alsr_gym import ENV_VERSION
+
     meta: dict[str, Any] = {
         "config": config.to_dict(),
         "seed": seed,
+        "env_version": ENV_VERSION,
         "resumed_from": str(ck.path) if ck is not None else None,
         "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
     }

@@ -1,13 +1,16 @@
-"""Copy finished training runs into ``checkpoints/`` and record their published metrics.
+"""Copy finished training runs into ``checkpoints/v1/`` and record their published metrics.
 
-    python -m agents.publish runs/ppo_stabilize runs/residual_landing ...
+    python -m agents.publish runs/v1/ppo_stabilize_s0 runs/v1/residual_landing_s2 ...
+        [--dest checkpoints/v1] [--which best]
 
-For each run: its final checkpoint ``model/`` (plain data, see docs/checkpoints.md),
-``config.json`` (config, seed, wall clock, throughput) and ``learning_curve.csv`` are
-copied to ``checkpoints/<run name>/``; every run is checked before anything is written;
-the final model (not the best-on-evaluation one, which was picked on the evaluation cases
-themselves) is scored on 20 light-turbulence cases and the figures go to
-``checkpoints/published.json``, which ``tests/training`` checks.
+For each run: its checkpoint ``best/`` (the best on the v1 validation split during
+training; ``--which model``: the final one) as ``model/`` (plain data, see
+docs/checkpoints.md), its ``config.json`` (config, seed, wall clock, throughput, with the
+env version and which checkpoint was shipped added) and ``learning_curve.csv`` are
+copied to ``DEST/<run name>/``; every run is checked before anything is written; the
+shipped model is scored on 20 light-turbulence cases of the validation split and the
+figures go to ``DEST/published.json``, which ``tests/training`` checks. (The first
+release's checkpoints in ``checkpoints/`` were published from ``model/`` on the v0 set.)
 """
 
 from __future__ import annotations
@@ -27,38 +30,46 @@ from .ppo import PPOPolicy
 FILES = ("config.json", "learning_curve.csv")
 CASES = 20
 LEVEL = "light"
+SET = ("v1", "validation")
 
 
-def check_run(run: Path) -> None:
-    """Raise unless ``run`` is a finished run folder with a usable final checkpoint."""
+def check_run(run: Path, which: str = "model") -> None:
+    """Raise unless ``run`` is a finished run folder with a usable ``which`` checkpoint."""
     if not run.is_dir():
         raise FileNotFoundError(f"{run}: no such run folder")
     for f in FILES:
         if not (run / f).exists():
             raise FileNotFoundError(f"{run}: no {f}")
-    PPOPolicy.load(run)  # verifies run/model (hashes, task, shapes)
+    PPOPolicy.load(run, which=which)  # verifies run/<which> (hashes, task, shapes)
 
 
-def publish(runs: list[str], dest: str | Path = "checkpoints") -> dict[str, dict[str, object]]:
+def publish(runs: list[str], dest: str | Path = "checkpoints/v1",
+            which: str = "best") -> dict[str, dict[str, object]]:
     from . import checkpoint
 
     if not runs:
         raise ValueError("no runs to publish")
     srcs = [Path(r) for r in runs]
     for src in srcs:
-        check_run(src)
+        check_run(src, which)
     dest = Path(dest)
     dest.mkdir(exist_ok=True)
     path = dest / "published.json"
     published = json.loads(path.read_text()) if path.exists() else {}
     for src in srcs:
         out = dest / src.name
-        ck = checkpoint.read(src / "model")
+        ck = checkpoint.read(src / which)
         with tempfile.TemporaryDirectory(dir=dest, prefix=f".{src.name}.tmp-") as tmp:
             stage = Path(tmp) / src.name
             stage.mkdir()
             for f in FILES:
                 shutil.copy2(src / f, stage / f)
+            meta = json.loads((stage / "config.json").read_text())
+            meta.setdefault("env_version", ENV_VERSION)
+            meta["shipped"] = (f"{which}/ of the run (at {ck.num_timesteps} steps"
+                               + (", the best on the v1 validation split)" if which == "best"
+                                  else ", the final one)"))
+            checkpoint.write_json_atomic(stage / "config.json", meta)
             checkpoint.write(stage / "model", ck.manifest, ck.arrays, ck.documents)
             old = dest / f".{src.name}.old"
             shutil.rmtree(old, ignore_errors=True)
@@ -68,10 +79,10 @@ def publish(runs: list[str], dest: str | Path = "checkpoints") -> dict[str, dict
             shutil.rmtree(old, ignore_errors=True)
         pol = PPOPolicy.load(out)
         task = ck.task
-        s = summarize(evaluate(pol, task, LEVEL, CASES))
+        s = summarize(evaluate(pol, task, LEVEL, CASES, set_version=SET[0], split=SET[1]))
         published[src.name] = {"task": task, "turbulence": LEVEL, "cases": CASES,
                                "success": s.success, "return": s.metrics["return"][0],
-                               "env_version": ENV_VERSION}
+                               "env_version": ENV_VERSION, "evaluation_set": " ".join(SET)}
         print(f"{src.name}: success {s.success:.2f}, return {s.metrics['return'][0]:.2f}")
         text = json.dumps(published, indent=1, sort_keys=True)
         checkpoint.write_bytes_atomic(path, text.encode())
@@ -79,12 +90,24 @@ def publish(runs: list[str], dest: str | Path = "checkpoints") -> dict[str, dict
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    if not args or any(a.startswith("-") for a in args):
-        print("usage: python -m agents.publish RUN [RUN ...]", file=sys.stderr)
+    import argparse
+
+    p = argparse.ArgumentParser(prog="agents.publish", description=__doc__.splitlines()[0],
+                                usage="python -m agents.publish RUN [RUN ...] [--dest DIR] "
+                                "[--which best|model]")
+    p.add_argument("runs", nargs="*")
+    p.add_argument("--dest", default="checkpoints/v1")
+    p.add_argument("--which", default="best", choices=("best", "model"))
+    try:
+        args = p.parse_args(sys.argv[1:] if argv is None else argv)
+    except SystemExit as e:
+        return int(e.code or 0)
+    if not args.runs:
+        print("usage: python -m agents.publish RUN [RUN ...] [--dest DIR] [--which best|model]",
+              file=sys.stderr)
         return 2
     try:
-        publish(args)
+        publish(args.runs, args.dest, args.which)
     except (OSError, ValueError) as e:
         print(f"agents.publish: error: {e}", file=sys.stderr)
         return 2

@@ -95,7 +95,13 @@ class LandingGuidance:
 
 # the guidance of each landing task (tuned on the validation split, see baselines.tune)
 GUIDANCE: dict[str, LandingGuidance] = {
-    "Landing": LandingGuidance(),
+    # the best of 150 TPE trials on 60 v1 validation cases per level (light, moderate):
+    # results/lqr/guidance_landing.json (97 / 92 % there)
+    "Landing": LandingGuidance(
+        approach_speed=34.27, aim_short=81.47, flare_time=0.4677, flare_height=6.943,
+        flare_target=-0.6588, flare_speed=27.91, flare_pitch=0.1483, flare_ramp=0.8878,
+        flare_tau_min=1.414,
+    ),
     "ForcedLanding": LandingGuidance(flare_speed=26.0, flare_time=2.5, flare_ramp=1.5,
                                      speed_rate=0.5),
 }

@@ -46,7 +46,11 @@ SPACES: dict[str, dict[str, tuple[float, float]]] = {
     "Landing": _LANDING,
     # engine out: the speed is the guidance's (energy), the aim may lie past the mark,
     # the glide speed reference's rate limit is searched too
-    "ForcedLanding": {**_LANDING, "aim_short": (-200.0, 160.0), "speed_rate": (0.2, 4.0)},
+    # and the flare starts from the power-off glide's nose-down trim (-13 to -16 deg), so
+    # it may need a larger pitch offset, higher up
+    "ForcedLanding": {**_LANDING, "aim_short": (-100.0, 300.0), "speed_rate": (0.2, 4.0),
+                      "flare_pitch": (0.0, 25 * _DEG), "flare_height": (1.0, 30.0),
+                      "flare_time": (0.0, 5.0)},
 }
 
 

@@ -136,7 +136,7 @@ def test_from_env_refuses_what_the_lqr_cannot_do() -> None:
     # the rudder alone cannot hold Stabilize's height: no stabilising design
     with pytest.raises(ValueError, match=r"from_env: .*controls \['delta_r'\]"):
         LQRController.from_env(gym.make("ALSR/Stabilize-v1", controls=["delta_r"]))
-    with pytest.raises(ValueError, match="one controller flies one aircraft"):
+    with pytest.raises(ValueError, match=r"a vector env of 2 envs; build the controller"):
         LQRController.from_env(gym.make_vec("ALSR/Stabilize-v1", num_envs=2))
     wrapped = gym.wrappers.TransformObservation(
         gym.make("ALSR/Stabilize-v1"), lambda o: 2 * o, None
@@ -147,12 +147,14 @@ def test_from_env_refuses_what_the_lqr_cannot_do() -> None:
         LQRController.from_env(gym.make("CartPole-v1"))
     with pytest.raises(ValueError, match="estimator"):
         LQRController.from_env(gym.make("ALSR/Stabilize-v1"), "kalman")
-    # tasks without a design and guidance (the engine-out ForcedLanding, ...)
+    # every task has a design and guidance, the engine-out ForcedLanding included; an
+    # unknown one is refused by name
     from alsr_gym.envs.tasks import TASKS
 
-    for task in sorted(set(TASKS) - {"Stabilize", "Recovery", "Landing"}):
-        with pytest.raises(ValueError, match=f"not task '{task}'"):
-            LQRController.from_env(gym.make(f"ALSR/{task}-v1"))
+    for task in sorted(TASKS):
+        assert LQRController.from_env(gym.make(f"ALSR/{task}-v1"), "none").task == task
+    with pytest.raises(ValueError, match="not task 'Hover'"):
+        LQRController("Hover")
     # wrappers that keep the observations and actions are fine
     kept = gym.wrappers.RecordEpisodeStatistics(gym.make("ALSR/Landing-v1", control_rate=25.0))
     assert LQRController.from_env(kept, "none").dt == pytest.approx(0.04)

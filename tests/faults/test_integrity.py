@@ -67,7 +67,7 @@ def test_publish_copies_a_verified_checkpoint(fx: P.Fixtures, monkeypatch: pytes
 
     monkeypatch.setattr(publish, "CASES", 1)
     with contextlib.redirect_stdout(io.StringIO()):
-        out = publish.publish([str(fx.run)], dest=tmp_path / "shelf")
+        out = publish.publish([str(fx.run)], dest=tmp_path / "shelf", which="model")
     entry = out[fx.run.name]
     assert entry["task"] == "Stabilize" and entry["cases"] == 1
     shipped = checkpoint.read(tmp_path / "shelf" / fx.run.name / "model")

@@ -47,10 +47,14 @@ def test_short_ppo_run_beats_random(tmp_path: Path) -> None:
 
 
 def _published() -> list[tuple[str, dict]]:  # type: ignore[type-arg]
-    path = CHECKPOINTS / "published.json"
-    if not path.exists():
-        return []
-    return list(json.loads(path.read_text()).items())
+    """Every published checkpoint: the first release's (checkpoints/) and v1's
+    (checkpoints/v1/), by path relative to checkpoints/."""
+    out = []
+    for sub in ("", "v1"):
+        path = CHECKPOINTS / sub / "published.json"
+        if path.exists():
+            out += [(str(Path(sub) / k), v) for k, v in json.loads(path.read_text()).items()]
+    return out
 
 
 @pytest.mark.training
@@ -63,8 +67,10 @@ def test_shipped_checkpoint_reproduces_its_metrics(name: str, entry: dict) -> No
 
     version = entry["env_version"]
     pol = PPOPolicy.load(CHECKPOINTS / name, base_preset=ENV_PRESETS[version])
+    set_version, _, split = entry.get("evaluation_set", "v0").partition(" ")
     s = summarize(
-        evaluate(pol, entry["task"], entry["turbulence"], entry["cases"], version=version)
+        evaluate(pol, entry["task"], entry["turbulence"], entry["cases"], version=version,
+                 set_version=set_version, split=split or None)
     )
     assert abs(s.success * s.n - entry["success"] * entry["cases"]) <= 1
     assert s.metrics["return"][0] == pytest.approx(entry["return"], rel=0.02, abs=1.0)

@@ -1,0 +1,132 @@
+"""The batched LQR + EKF: its filter against filterpy's, its Jacobians against the
+model's linearisation, its rows against one controller per aircraft, and the batched
+evaluation against the one-episode-at-a-time runner."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("filterpy")
+
+from alsr_gym.analysis import linearize, trim  # noqa: E402
+from alsr_gym.envs.flight import ned_velocity  # noqa: E402
+from alsr_gym.evaluation import ZeroPolicy, evaluate, evaluate_batch  # noqa: E402
+from alsr_gym.params import preset  # noqa: E402
+from baselines.controller import (  # noqa: E402
+    N_EKF,
+    LQRController,
+    StateEstimator,
+    ekf_update,
+    ned_velocity_batch,
+)
+from baselines.lqr import schedule  # noqa: E402
+
+SET = {"set_version": "v1", "split": "validation"}
+
+
+def test_ekf_update_is_filterpys() -> None:
+    """The batched Joseph-form update equals filterpy's ExtendedKalmanFilter.update on
+    random filters (nonlinear measurement given by its value and Jacobian)."""
+    from filterpy.kalman import ExtendedKalmanFilter
+
+    rng = np.random.default_rng(3)
+    m, nx, nz = 4, 6, 5
+    xs, ps, zs, hxs, hs, rs = [], [], [], [], [], []
+    for _ in range(m):
+        a = rng.normal(size=(nx, nx))
+        ps.append(a @ a.T + nx * np.eye(nx))
+        b = rng.normal(size=(nz, nz))
+        rs.append(b @ b.T + np.eye(nz))
+        xs.append(rng.normal(size=nx))
+        zs.append(rng.normal(size=nz))
+        hxs.append(rng.normal(size=nz))
+        hs.append(rng.normal(size=(nz, nx)))
+    x, p = ekf_update(np.array(xs), np.array(ps), np.array(zs), np.array(hxs),
+                      np.array(hs), np.array(rs))
+    for i in range(m):
+        kf = ExtendedKalmanFilter(dim_x=nx, dim_z=nz)
+        kf.x, kf.P, kf.R = xs[i].copy(), ps[i].copy(), rs[i]
+        kf.update(zs[i], HJacobian=lambda _x, i=i: hs[i], Hx=lambda _x, i=i: hxs[i])
+        np.testing.assert_allclose(x[i], kf.x, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(p[i], kf.P, rtol=1e-9, atol=1e-12)
+
+
+def test_ekf_jacobians_are_the_models_linearisation() -> None:
+    """In still air the filter's state and output Jacobians are linearize's A and C
+    (the aircraft's 13 states), and the wind enters the air data with the opposite sign
+    of the body velocity it stands in for."""
+    params = preset("alsr_av")
+    tr = trim(params, 45.0, -7 * math.pi / 180).raise_if_failed()
+    est = StateEstimator("alsr_av", 0.02)
+    x = np.zeros((1, N_EKF))
+    x[0, :13] = tr.x
+    f, h = est.jacobians(x, tr.u[None, :])
+    lin = linearize(tr.x, tr.u, params)
+    np.testing.assert_allclose(f[0, :13, :13], lin.A, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(h[0, :13, :13], lin.C, rtol=1e-5, atol=1e-6)
+    assert np.all(f[0, 13:] == 0.0)  # the wind is a random walk
+    # a down wind of dw changes the airspeed as a body velocity change of -R^T [0 0 dw]
+    th = tr.x[10]
+    expected = -(-math.sin(th) * h[0, 0, 0] + math.cos(th) * h[0, 0, 2])
+    assert h[0, 0, 15] == pytest.approx(expected, rel=1e-4)
+
+
+def test_ned_velocity_batch_matches_the_cores() -> None:
+    rng = np.random.default_rng(0)
+    x = rng.normal(size=(20, 13)) * np.r_[30, 5, 5, 1, 1, 1, 100, 100, 100, 1, 0.5, 3, 10]
+    got = ned_velocity_batch(x)
+    for i in range(len(x)):
+        np.testing.assert_allclose(got[i], ned_velocity(x[i]), rtol=1e-12, atol=1e-12)
+
+
+def test_schedule_at_many_is_at() -> None:
+    sched = schedule("Landing")
+    speeds = np.array([20.0, 34.0, 40.5, 47.3, 60.0, 80.0])
+    k, xt, ut = sched.at_many(speeds)
+    for i, v in enumerate(speeds):
+        k1, x1, u1 = sched.at(float(v))
+        np.testing.assert_allclose(k[i], k1, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(xt[i], x1, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(ut[i], u1, rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize("task", ["Stabilize", "Recovery", "Landing", "ForcedLanding"])
+@pytest.mark.parametrize("estimator", ["none", "ekf"])
+def test_batched_rows_fly_as_one_controller_each(task: str, estimator: str) -> None:
+    """A batch of aircraft flown by one controller (a row each, the batch refilled as
+    episodes end) gives every case's episode exactly as one controller on one env."""
+    one = evaluate(LQRController(task, estimator), task, "moderate", 4, **SET)
+    batch = evaluate_batch(LQRController(task, estimator), task, "moderate", 4, **SET,
+                           max_envs=3)
+    for a, b in zip(one, batch, strict=True):
+        assert a["success"] == b["success"] and a["steps"] == b["steps"]
+        assert a["return"] == pytest.approx(b["return"], rel=1e-9, abs=1e-9)
+
+
+def test_evaluate_batch_is_evaluate_for_open_loop() -> None:
+    """The batched runner reproduces the serial one bit for bit (a stateless policy),
+    at several levels at once and with fewer slots than cases."""
+    for task in ("Recovery", "Landing"):
+        one = (evaluate(ZeroPolicy(), task, "light", 5, **SET)
+               + evaluate(ZeroPolicy(), task, "severe", 5, **SET))
+        batch = evaluate_batch(ZeroPolicy(), task, ("light", "severe"), 5, **SET, max_envs=4)
+        assert len(batch) == 10
+        for a, b in zip(one, batch, strict=True):
+            assert a.keys() == b.keys()
+            for key in a:
+                if isinstance(a[key], float) and math.isnan(a[key]):
+                    assert math.isnan(b[key])
+                else:
+                    assert a[key] == b[key], key
+
+
+def test_evaluate_batch_refuses_a_one_at_a_time_controller() -> None:
+    class Single:
+        def predict(self, obs, state=None, episode_start=None, deterministic=True):  # noqa: ANN001, ANN201
+            return np.zeros(7), state
+
+    with pytest.raises(ValueError, match="does not act on batches"):
+        evaluate_batch(Single(), "Stabilize", "none", 1)
