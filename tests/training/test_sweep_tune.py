@@ -1,0 +1,81 @@
+"""Sweeps, studies and the rl-zoo3 file: what they run, that they resume, that the file
+says what the configs say."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+from agents import sweep, zoo  # noqa: E402
+from agents.config import CONFIGS  # noqa: E402
+
+TINY = {"n_envs": 4, "n_steps": 64, "batch_size": 128, "n_epochs": 1, "eval_freq": 256,
+        "eval_cases": 1, "total_timesteps": 256}
+
+
+def test_sweep_jobs_are_seed_by_config_and_longest_first() -> None:
+    jobs = sweep.jobs_of(["Stabilize", "Landing"], ["ppo", "residual"], [0, 1], {})
+    assert len(jobs) == 8 and len({j.name for j in jobs}) == 8
+    assert jobs[0].agent == "residual" and jobs[0].task == "Landing"
+    assert all(j.config.residual == (j.agent == "residual") for j in jobs)
+    assert all(j.config.total_timesteps == CONFIGS[j.task].total_timesteps for j in jobs)
+    with pytest.raises(ValueError, match="unknown agent"):
+        sweep.job_config("sac", "Stabilize", {})
+
+
+def test_sweep_runs_through_ray_and_resumes(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("ray")
+    args = ["--tasks", "Stabilize", "--agents", "ppo", "--seeds", "0", "1", "--workers", "2",
+            "--out", str(tmp_path)] + [f"--set={k}={json.dumps(v)}" for k, v in TINY.items()]
+    assert sweep.main(args) == 0
+    out = capsys.readouterr().out
+    assert "2/2" in out and "min left" in out
+    cfg = dataclasses.replace(CONFIGS["Stabilize"], **TINY)
+    for s in (0, 1):
+        assert sweep.state_of(tmp_path / f"ppo_stabilize_s{s}", cfg) == "done"
+    outcomes = json.loads((tmp_path / "sweep.json").read_text())
+    assert sorted(o["job"] for o in outcomes) == ["ppo_stabilize_s0", "ppo_stabilize_s1"]
+    # a second sweep finds both done and trains nothing
+    assert sweep.main(args) == 0
+    assert "2 already done, 0 to run" in capsys.readouterr().out
+
+
+def test_zoo_file_is_the_configs() -> None:
+    """The shipped rl-zoo3 file is what agents.zoo renders from CONFIGS, and it parses
+    to the configs' values."""
+    assert zoo.DEFAULT.read_text() == zoo.render(CONFIGS), (
+        "agents/hyperparams/ppo.yml is stale: run python -m agents.zoo")
+    yaml = pytest.importorskip("yaml")
+    data = yaml.safe_load(zoo.DEFAULT.read_text().replace("!!float ", ""))
+    for task, cfg in CONFIGS.items():
+        e = data[f"ALSR/{task}-v1"]
+        assert float(e["n_timesteps"]) == cfg.total_timesteps
+        assert e["gamma"] == cfg.gamma and e["n_steps"] == cfg.n_steps
+        assert e["env_kwargs"] == cfg.env_kwargs
+        assert f"net_arch={list(cfg.net_arch)}" in e["policy_kwargs"]
+
+
+def test_tune_study_writes_its_budget_and_best(tmp_path: Path) -> None:
+    pytest.importorskip("optuna")
+    from agents import tune
+
+    argv = ["--task", "Stabilize", "--trials", "2", "--steps", "512", "--chunks", "2",
+            "--cases", "1", "--out", str(tmp_path)]
+    orig = CONFIGS["Stabilize"]
+    CONFIGS["Stabilize"] = dataclasses.replace(orig, **{k: v for k, v in TINY.items()
+                                                        if k != "total_timesteps"})
+    try:
+        assert tune.main(argv) == 0
+    finally:
+        CONFIGS["Stabilize"] = orig
+    study = json.loads((tmp_path / "stabilize" / "study.json").read_text())
+    assert study["budget"]["trials"] == 2 and len(study["trials"]) == 2
+    assert study["command"].startswith("python -m agents.tune")
+    best = json.loads((tmp_path / "stabilize" / "best_config.json").read_text())
+    assert best["task"] == "Stabilize" and best["version"].endswith("-tuned")
