@@ -5,7 +5,8 @@
 Writes ``design.md`` (open- and closed-loop eigenvalues, damping and frequency of each
 named mode at each design speed, stability at intermediate speeds), ``poles.png``,
 ``gains.png``, and ``evaluation.md`` / ``evaluation.csv`` / ``success_vs_turbulence.png``
-(every task at every turbulence level, with and without the state estimator).
+(every task at every turbulence level, with and without the state estimator, on the v1
+evaluation set's test split).
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from .lqr import (
     schedule,
 )
 
-TASKS = ("Stabilize", "Recovery", "Landing")
+TASKS = ("Stabilize", "Recovery", "Landing", "ForcedLanding")
 _CHAR = {
     "phugoid": ("u", "theta"),
     "short_period": ("w", "q"),
@@ -103,8 +104,8 @@ def design_report(out: Path) -> dict[str, Any]:
         "",
     ]
     result: dict[str, Any] = {}
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
-    gfig, gaxes = plt.subplots(1, 3, figsize=(15, 4.2))
+    fig, axes = plt.subplots(1, len(TASKS), figsize=(5 * len(TASKS), 4.5))
+    gfig, gaxes = plt.subplots(1, len(TASKS), figsize=(5 * len(TASKS), 4.2))
     for t_i, task in enumerate(TASKS):
         sched = schedule(task)
         lines += [
@@ -228,7 +229,7 @@ def evaluation_report(
     estimators = {"lqr": "none", "lqr_ekf": "ekf"}
     name = ENV_PRESETS[ENV_VERSION]
     rows = score(lambda kind, task: LQRController(task, estimators[kind], preset_name=name),
-                 tasks, levels, cases, kinds)
+                 tasks, levels, cases, kinds, set_version="v1", split="test")
     write_tables(out, rows, tasks, levels, kinds, cases, stem="evaluation")
     plot_success(out, rows, tasks, levels, kinds)
     return rows
