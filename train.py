@@ -100,7 +100,11 @@ def build_config(args: argparse.Namespace, p: argparse.ArgumentParser) -> PPOCon
     for flag, name in _FLAG_FIELDS.items():
         if getattr(args, flag) is not None:
             changes[name] = getattr(args, flag)
-    if args.residual:
+    if args.residual and args.resume is None:
+        from agents.config import residual_config
+
+        base = residual_config(args.task)  # the residual's own step count
+    elif args.residual:
         changes["residual"] = True
     seen: set[str] = set()
     for item in args.set:

@@ -168,6 +168,18 @@ class Progress:
               f"{elapsed / 60:.1f} min so far, about {left / 60:.1f} min left)", flush=True)
 
 
+def _score_unit(job: tuple[Any, ...]) -> tuple[str, str, list[dict[str, Any]], float]:
+    """One (task, kind) of the comparison, in a worker process."""
+    task, kind, levels, cases, checkpoints, version, preset_name, split = job
+    set_version = "v0" if split is None else "v1"
+    t0 = time.perf_counter()
+    rows = score(
+        lambda k, t: make_controller(k, t, checkpoints, version, preset_name),
+        (task,), levels, cases, (kind,), version, preset_name, set_version, split,
+    )
+    return task, kind, rows, time.perf_counter() - t0
+
+
 def compare(
     out: Path,
     tasks: tuple[str, ...],
@@ -179,16 +191,33 @@ def compare(
     version: str = ENV_VERSION,
     preset_name: str | None = None,
     split: str | None = "test",
+    workers: int = 1,
 ) -> list[dict[str, Any]]:
     """Evaluate every controller kind on every task and level of the env ids of
     ``version`` (flying ``preset_name``, default the version's) on the evaluation set
-    v1's ``split`` (None: the v0 set); write ``stem``.md/.csv."""
-    set_version = "v0" if split is None else "v1"
-    rows = score(
-        lambda kind, task: make_controller(kind, task, checkpoints, version, preset_name),
-        tasks, levels, cases, kinds, version, preset_name, set_version, split,
-        progress=Progress(tasks, kinds),
-    )
+    v1's ``split`` (None: the v0 set); write ``stem``.md/.csv. With ``workers`` > 1 the
+    (task, kind) sets run in that many processes, longest first."""
+    progress = Progress(tasks, kinds)
+    jobs = [(t, k, levels, cases, checkpoints, version, preset_name, split)
+            for t in tasks for k in kinds]
+    done: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    if workers <= 1:
+        for job in jobs:
+            task, kind, rows, seconds = _score_unit(job)
+            done[task, kind] = rows
+            progress(task, kind, seconds)
+    else:
+        import multiprocessing as mp
+        import os
+
+        jobs.sort(key=lambda j: -progress.cost[j[0], j[1]])
+        # one compiled-core thread per worker process: the processes share the cores
+        os.environ["NUMBA_NUM_THREADS"] = "1"
+        with mp.get_context("spawn").Pool(workers) as pool:
+            for task, kind, rows, seconds in pool.imap_unordered(_score_unit, jobs):
+                done[task, kind] = rows
+                progress(task, kind, seconds)
+    rows = [r for t in tasks for k in kinds for r in done.get((t, k), [])]
     write_tables(out, rows, tasks, levels, kinds, cases, stem)
     return rows
 
@@ -335,7 +364,8 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", default="runs/comparison",
                    help="output folder (default runs/comparison, not tracked)")
-    p.add_argument("--tasks", nargs="+", default=list(TASKS), choices=TASKS)
+    p.add_argument("--tasks", nargs="+", default=None, choices=TASKS,
+                   help="default: every task the env version has")
     p.add_argument(
         "--levels", nargs="+", default=list(EVALUATION_LEVELS), choices=EVALUATION_LEVELS
     )
@@ -344,21 +374,37 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--checkpoints", default=None,
                    help="folder of the trained agents (default the env version's published "
                    "ones: checkpoints/v1, or checkpoints for v0)")
-    p.add_argument("--evaluation-set", default="v1/test", choices=sorted(EVALUATION_SETS),
-                   help="the cases: v1's test split (default; nothing was tuned on it), its "
-                   "validation split, or the v0 set of the first release")
+    p.add_argument("--evaluation-set", default=None, choices=sorted(EVALUATION_SETS),
+                   help="the cases: v1's test split (the default on the v1 envs; nothing was "
+                   "tuned on it), its validation split, or the v0 set of the first release "
+                   "(the default on the v0 envs, as published)")
     p.add_argument("--env-version", default=ENV_VERSION, choices=sorted(ENV_PRESETS),
                    help="env ids to score on (default the current one)")
     p.add_argument("--preset", default=None,
                    help="preset the envs fly (default the env version's; PPO checkpoints "
                    "are scored only on the preset they were trained on)")
     p.add_argument("--no-plots", action="store_true")
+    p.add_argument("--workers", type=int, default=2,
+                   help="processes that score the (task, controller) sets (default 2)")
     p.add_argument("--merge", nargs="+", default=None, metavar="DIR",
                    help="combine finished comparison folders into --out instead of running")
     args = p.parse_args(argv)
+    if args.workers < 1:
+        p.error(f"--workers must be >= 1, got {args.workers}")
     if args.cases is not None and not 1 <= args.cases <= 1000:
         p.error(f"--cases must be in [1, 1000] (the size of the evaluation sets), got {args.cases}")
+    from alsr_gym.envs.tasks.registry import UNITS
+
+    have = [u.name for u in UNITS if args.env_version in u.versions]
+    if args.tasks is None:
+        args.tasks = [t for t in TASKS if t in have]
+    missing = [t for t in args.tasks if t not in have]
+    if missing:
+        p.error(f"--tasks {missing}: no {args.env_version} env ids (they exist in "
+                f"{', '.join(u.versions[0] for u in UNITS if u.name in missing)} on)")
     ckdir = Path(args.checkpoints) if args.checkpoints else CHECKPOINTS[args.env_version]
+    if args.evaluation_set is None:
+        args.evaluation_set = "v0" if args.env_version == "v0" else "v1/test"
     split = EVALUATION_SETS[args.evaluation_set]
     if any(k in ("ppo", "residual") for k in args.controllers) and not ckdir.is_dir():
         p.error(f"--checkpoints {ckdir}: no such folder (needed for the ppo and residual "
@@ -384,6 +430,7 @@ def main(argv: list[str] | None = None) -> int:
             version=args.env_version,
             preset_name=args.preset,
             split=split,
+            workers=args.workers,
         )
     except (OSError, ValueError) as e:  # an unusable checkpoint
         print(f"agents.compare: error: {e}", file=sys.stderr)
@@ -404,8 +451,50 @@ def main(argv: list[str] | None = None) -> int:
             preset_name=args.preset,
             split=split,
         )
-    print(f"wrote {out / 'comparison.md'} ({time.perf_counter() - t0:.0f} s)")
+    wall = time.perf_counter() - t0
+    record_run(out, argv, wall, ckdir)
+    print(f"wrote {out / 'comparison.md'} ({wall:.0f} s)")
     return 0
+
+
+def record_run(out: Path, argv: list[str] | None, wall: float, checkpoints: Path) -> None:
+    """``run.json`` (the command, wall clock, versions, commit, the checkpoints' seeds and
+    configs) and the same in a line at the end of ``comparison.md``."""
+    import json
+    import os
+    import platform
+    import subprocess
+
+    import alsr_gym
+
+    command = "python -m agents.compare " + " ".join(sys.argv[1:] if argv is None else argv)
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True, check=False).stdout.strip() or None
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, check=False).stdout.strip()
+        if commit and dirty:
+            commit += " with uncommitted changes"
+    except OSError:
+        commit = None
+    agents_used = {}
+    for d in sorted(checkpoints.glob("*_s*")) if checkpoints.is_dir() else []:
+        cfg = d / "config.json"
+        if cfg.exists():
+            meta = json.loads(cfg.read_text())
+            agents_used[d.name] = {"seed": meta.get("seed"), "config": meta.get("config", {})
+                                   .get("version"), "timesteps": meta.get("timesteps"),
+                                   "wall_clock_s": meta.get("wall_clock_s"),
+                                   "shipped": meta.get("shipped")}
+    record = {"command": command, "wall_clock_s": round(wall, 1), "commit": commit,
+              "alsr_gym": alsr_gym.__version__, "python": platform.python_version(),
+              "cpus": os.cpu_count(), "checkpoints": str(checkpoints), "agents": agents_used}
+    (out / "run.json").write_text(json.dumps(record, indent=1) + "\n")
+    md = out / "comparison.md"
+    if md.exists():
+        md.write_text(md.read_text() + f"\nWritten by `{command}` in {wall / 60:.1f} min on "
+                      f"{os.cpu_count()} CPUs (commit {commit}); `run.json` lists the "
+                      "checkpoints, their seeds, configs and training wall clocks.\n")
 
 
 if __name__ == "__main__":

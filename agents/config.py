@@ -182,3 +182,16 @@ CONFIGS: dict[str, PPOConfig] = {
         env_kwargs={"turbulence": "random"}
     ),
 }
+
+
+# Residual PPO starts from the LQR's behaviour (its actions are corrections, scaled by
+# residual_scale) and trains for fewer steps than plain PPO: 1 M per task, what fits three
+# seeds of every task in the two-core budget of a sweep.
+RESIDUAL_TIMESTEPS = 1_000_000
+
+
+def residual_config(task: str) -> PPOConfig:
+    """The residual agent's config of a task: the task's, on the LQR, for
+    :data:`RESIDUAL_TIMESTEPS`."""
+    return dataclasses.replace(CONFIGS[task], residual=True,
+                               total_timesteps=RESIDUAL_TIMESTEPS)

@@ -25,7 +25,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from .config import CONFIGS, PPOConfig
+from .config import CONFIGS, PPOConfig, residual_config
 
 AGENTS = ("ppo", "residual")
 
@@ -45,11 +45,12 @@ class Job:
 
 
 def job_config(agent: str, task: str, changes: dict[str, Any]) -> PPOConfig:
-    """The config of an agent on a task: the task's, residual for ``residual``, then
-    ``changes`` (PPOConfig fields)."""
+    """The config of an agent on a task: the task's (:func:`agents.config.residual_config`
+    for ``residual``), then ``changes`` (PPOConfig fields)."""
     if agent not in AGENTS:
         raise ValueError(f"unknown agent {agent!r}; choose one of {AGENTS}")
-    return dataclasses.replace(CONFIGS[task], residual=agent == "residual", **changes)
+    base = residual_config(task) if agent == "residual" else CONFIGS[task]
+    return dataclasses.replace(base, **changes)
 
 
 def state_of(folder: Path, config: PPOConfig) -> str:

@@ -635,9 +635,8 @@ def _tool_probes() -> list[Probe]:
               lambda fx: module_cli(compare.main, [
                   "--out", str(fx.root / "cmp2"), "--checkpoints", str(_corrupt_shelf(fx)),
                   "--tasks", "Stabilize", "--levels", "none", "--cases", "1", "--no-plots",
-                  # a checkpoint without a published env version counts as v0's: score it
-                  # there, where it is loaded (on v1 it is withdrawn before loading)
-                  "--controllers", "ppo", "--env-version", "v0"]),
+                  # trained on v1 (its config.json says so): loaded, and refused
+                  "--controllers", "ppo"]),
               r"agents.compare: error: .*contents do not match"),
         Probe("agents.publish <missing run>", publish_missing, r"no such run folder"),
         Probe("agents.publish (no runs)", lambda fx: module_cli(publish.main, []), r"usage"),

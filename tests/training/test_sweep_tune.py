@@ -21,9 +21,13 @@ TINY = {"n_envs": 4, "n_steps": 64, "batch_size": 128, "n_epochs": 1, "eval_freq
 def test_sweep_jobs_are_seed_by_config_and_longest_first() -> None:
     jobs = sweep.jobs_of(["Stabilize", "Landing"], ["ppo", "residual"], [0, 1], {})
     assert len(jobs) == 8 and len({j.name for j in jobs}) == 8
-    assert jobs[0].agent == "residual" and jobs[0].task == "Landing"
+    assert (jobs[0].agent, jobs[0].task) == ("ppo", "Landing")  # the longest first
     assert all(j.config.residual == (j.agent == "residual") for j in jobs)
-    assert all(j.config.total_timesteps == CONFIGS[j.task].total_timesteps for j in jobs)
+    from agents.config import RESIDUAL_TIMESTEPS
+
+    assert all(j.config.total_timesteps == (RESIDUAL_TIMESTEPS if j.agent == "residual"
+                                            else CONFIGS[j.task].total_timesteps)
+               for j in jobs)
     with pytest.raises(ValueError, match="unknown agent"):
         sweep.job_config("sac", "Stabilize", {})
 
