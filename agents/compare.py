@@ -406,7 +406,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.evaluation_set is None:
         args.evaluation_set = "v0" if args.env_version == "v0" else "v1/test"
     split = EVALUATION_SETS[args.evaluation_set]
-    if any(k in ("ppo", "residual") for k in args.controllers) and not ckdir.is_dir():
+    if (any(k in ("ppo", "residual") for k in args.controllers) and not ckdir.is_dir()
+            and args.checkpoints is not None):
         p.error(f"--checkpoints {ckdir}: no such folder (needed for the ppo and residual "
                 "controllers; choose others with --controllers)")
     for d in args.merge or []:

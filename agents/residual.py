@@ -1,9 +1,10 @@
 """Residual PPO: the agent's action is added, scaled, to the LQR SAS's action.
 
-The base controller is the deployable one (LQR + EKF on the sensor observations), one
-batched controller with a row per env, each row restarted with its env; the PPO action a in [-1, 1] becomes
-clip(a_LQR + scale a, -1, 1). Evaluation (:class:`agents.ppo.PPOPolicy`) rebuilds the same
-sum, so training and scoring see the same closed loop. The base comes from ``baselines``
+The base controller is the deployable one (LQR + EKF on the sensor observations): one
+batched controller with a row per env, each row restarted with its env. The PPO action
+a in [-1, 1] becomes clip(a_LQR + scale a, -1, 1). Evaluation
+(:class:`agents.ppo.PPOPolicy`) rebuilds the same sum, so training and scoring see the
+same closed loop. The base comes from ``baselines``
 (the ``control`` extra), imported lazily by :func:`lqr_base` only.
 """
 

@@ -124,7 +124,7 @@ def sweep(jobs: list[Job], out: Path, workers: int | None, address: str | None) 
             job = pending.pop(ready[0])
             try:
                 res = ray.get(ready[0])
-            except Exception as e:  # noqa: BLE001 - a failed job is reported, not fatal
+            except Exception as e:
                 res = {"job": job.name, "state": f"failed: {e}"}
             outcomes.append(res)
             done_steps += job.config.total_timesteps

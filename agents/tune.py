@@ -211,7 +211,7 @@ def main(argv: list[str] | None = None) -> int:
         def suggest_categorical(self, name: str, _choices: Any) -> Any:
             return self.params[name]
 
-        suggest_float = suggest_int = lambda self, name, *_a, **_k: self.params[name]  # noqa: E731
+        suggest_float = suggest_int = lambda self, name, *_a, **_k: self.params[name]
 
     changes = sample(_Fixed(best.params), base)
     best_cfg = dataclasses.replace(base, **changes, version=f"{base.version}-tuned")

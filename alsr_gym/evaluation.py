@@ -218,18 +218,18 @@ def evaluate_batch(
         ret += b.reward
         steps += 1
         finished = b.terminated | b.truncated()
-        for i in np.flatnonzero(finished):
-            k = int(slot_case[i])
-            if k >= 0:
-                m = b.metrics(int(i))
-                m["return"] = float(ret[i])
-                m["steps"] = int(steps[i])
-                m["truncated"] = bool(not b.terminated[i])
-                out[k] = m
+        for slot in np.flatnonzero(finished).tolist():
+            case = int(slot_case[slot])
+            if case >= 0:
+                m = b.metrics(slot)
+                m["return"] = float(ret[slot])
+                m["steps"] = int(steps[slot])
+                m["truncated"] = bool(not b.terminated[slot])
+                out[case] = m
                 done_count += 1
                 if progress is not None:
                     progress(done_count, len(cases))
-            load(int(i))
+            load(slot)
     return [m for m in out if m is not None]
 
 
@@ -533,13 +533,13 @@ __all__ = [
     "ZeroPolicy",
     "evaluate",
     "evaluate_batch",
-    "iqm",
-    "run_set",
-    "seed_interval",
     "evaluation_set",
+    "iqm",
     "plot_success",
     "run_episode",
+    "run_set",
     "score",
+    "seed_interval",
     "summarize",
     "task_metric",
     "timed",

@@ -135,13 +135,15 @@ def ned_velocity_batch(x: np.ndarray) -> np.ndarray:
 
 class StateEstimator:
     """Extended Kalman filters on the nonlinear model for n aircraft at once, each with
-    15 states (the 13 of the model and the north and east wind, a random walk).
+    16 states: the 13 of the model and the wind (north, east, down), a random walk of
+    :data:`WIND_WALK` (horizontal) and :data:`WIND_WALK_DOWN` (vertical) m/s per second.
 
     Measurements (16): y (13), the sink rate, the ground speed (where the task observes
     it: ``ground_speed``) and the radar altimeter's slant range h / (cos phi cos theta)
-    (``radar``: the landing tasks; used only while it has a return); the noise and bias of the env's sensor model make the measurement
-    covariance. The prediction integrates the model (``substeps`` RK4 steps, as the env)
-    in the estimated wind with the controls held over the step; the Jacobians (central
+    (``radar``: the landing tasks; used only while it has a return); the noise and bias
+    of the env's sensor model make the measurement covariance. The prediction integrates
+    the model (``substeps`` RK4 steps, as the env) in the estimated wind with the
+    controls held over the step; the Jacobians (central
     differences, every :data:`JACOBIAN_PERIOD` s) are discretised by the matrix
     exponential. The update is the Joseph-form EKF update of filterpy's
     ``ExtendedKalmanFilter``, row by row (the tests check it against filterpy's).
@@ -291,7 +293,14 @@ def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, hx: np.ndarray, H: n
     return x, P
 
 
-# wind random walk (m/s per s) and its initial uncertainty (m/s)
+# The wind's random walk (m/s per s) and its initial uncertainty (m/s). The vertical
+# wind is estimated (the sink rate is inertial, the angle of attack air-relative: a
+# vertical gust is their difference); on the Landing validation cases it lifts the
+# moderate-turbulence success from 30 to 52-55 %. The horizontal wind is held at zero:
+# the observed heading is relative to the episode's reference heading, unknown to the
+# filter, and in straight flight a heading offset and a crosswind explain the GPS track
+# equally; estimating it broke Recovery (random reference headings) and did not help
+# Landing.
 WIND_WALK = 0.0
 WIND_INITIAL = 1e-3
 WIND_WALK_DOWN = 3.0

@@ -11,18 +11,18 @@ import pytest
 
 pytest.importorskip("filterpy")
 
-from alsr_gym.analysis import linearize, trim  # noqa: E402
-from alsr_gym.envs.flight import ned_velocity  # noqa: E402
-from alsr_gym.evaluation import ZeroPolicy, evaluate, evaluate_batch  # noqa: E402
-from alsr_gym.params import preset  # noqa: E402
-from baselines.controller import (  # noqa: E402
+from alsr_gym.analysis import linearize, trim
+from alsr_gym.envs.flight import ned_velocity
+from alsr_gym.evaluation import ZeroPolicy, evaluate, evaluate_batch
+from alsr_gym.params import preset
+from baselines.controller import (
     N_EKF,
     LQRController,
     StateEstimator,
     ekf_update,
     ned_velocity_batch,
 )
-from baselines.lqr import schedule  # noqa: E402
+from baselines.lqr import schedule
 
 SET = {"set_version": "v1", "split": "validation"}
 
@@ -125,7 +125,7 @@ def test_evaluate_batch_is_evaluate_for_open_loop() -> None:
 
 def test_evaluate_batch_refuses_a_one_at_a_time_controller() -> None:
     class Single:
-        def predict(self, obs, state=None, episode_start=None, deterministic=True):  # noqa: ANN001, ANN201
+        def predict(self, obs, state=None, episode_start=None, deterministic=True):
             return np.zeros(7), state
 
     with pytest.raises(ValueError, match="does not act on batches"):

@@ -11,8 +11,8 @@ import pytest
 
 pytest.importorskip("stable_baselines3")
 
-from agents import sweep, zoo  # noqa: E402
-from agents.config import CONFIGS  # noqa: E402
+from agents import sweep, zoo
+from agents.config import CONFIGS
 
 TINY = {"n_envs": 4, "n_steps": 64, "batch_size": 128, "n_epochs": 1, "eval_freq": 256,
         "eval_cases": 1, "total_timesteps": 256}
