@@ -89,6 +89,33 @@ def publish(runs: list[str], dest: str | Path = "checkpoints/v1",
     return published
 
 
+def rescore(dest: str | Path, only: str | None = None) -> dict[str, dict[str, object]]:
+    """Re-evaluate the entries of ``DEST/published.json`` (those whose name starts with
+    ``only``, e.g. ``residual``) on the cases and env version each records, and rewrite
+    their figures: for when something a checkpoint flies with changed (the residual
+    agents' LQR base)."""
+    from alsr_gym import ENV_PRESETS
+
+    from . import checkpoint
+
+    path = Path(dest) / "published.json"
+    published = json.loads(path.read_text())
+    for name, e in sorted(published.items()):
+        if only is not None and not name.startswith(only):
+            continue
+        version = str(e["env_version"])
+        set_version, _, split = str(e.get("evaluation_set", "v0")).partition(" ")
+        pol = PPOPolicy.load(Path(dest) / name, base_preset=ENV_PRESETS[version])
+        s = summarize(evaluate(pol, str(e["task"]), str(e["turbulence"]), int(e["cases"]),
+                               version=version, set_version=set_version,
+                               split=split or None))
+        print(f"{name}: success {e['success']:.2f} -> {s.success:.2f}, return "
+              f"{e['return']:.2f} -> {s.metrics['return'][0]:.2f}")
+        e["success"], e["return"] = s.success, s.metrics["return"][0]
+    checkpoint.write_bytes_atomic(path, json.dumps(published, indent=1, sort_keys=True).encode())
+    return published
+
+
 def main(argv: list[str] | None = None) -> int:
     import argparse
 
@@ -98,10 +125,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("runs", nargs="*")
     p.add_argument("--dest", default="checkpoints/v1")
     p.add_argument("--which", default="best", choices=("best", "model"))
+    p.add_argument("--rescore", action="store_true",
+                   help="re-evaluate DEST/published.json's entries (RUN: name prefixes)")
     try:
         args = p.parse_args(sys.argv[1:] if argv is None else argv)
     except SystemExit as e:
         return int(e.code or 0)
+    if args.rescore:
+        try:
+            for prefix in args.runs or [None]:
+                rescore(args.dest, prefix)
+        except (OSError, ValueError, KeyError) as e:
+            print(f"agents.publish: error: {e}", file=sys.stderr)
+            return 2
+        return 0
     if not args.runs:
         print("usage: python -m agents.publish RUN [RUN ...] [--dest DIR] [--which best|model]",
               file=sys.stderr)
