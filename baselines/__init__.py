@@ -14,7 +14,8 @@ if find_spec("control") is None or find_spec("filterpy") is None:
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-from .controller import LQRController  # noqa: E402
+from .controller import GUIDANCE, LandingGuidance, LQRController  # noqa: E402
 from .lqr import GainSchedule, design, dlqr, schedule  # noqa: E402
 
-__all__ = ["GainSchedule", "LQRController", "design", "dlqr", "schedule"]
+__all__ = ["GUIDANCE", "GainSchedule", "LQRController", "LandingGuidance", "design", "dlqr",
+           "schedule"]

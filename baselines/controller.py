@@ -7,15 +7,19 @@ Guidance (classical, on top of the SAS, giving the references it tracks):
 - Recovery: wings level and the scheduled trim at the current airspeed (clamped to
   38-70 m/s), no altitude or heading hold, rotor speed back to nominal; while the rotor is
   below 90 % the collective is biased down to spin it up (rotor-speed protection).
-- Landing: track a 7 deg glide path aimed :data:`AIM_SHORT` before the mark at
-  :data:`APPROACH_SPEED` and the runway centre line; below :data:`FLARE_HEIGHT` the height
-  reference decays exponentially (sink rate proportional to height, time constant
-  :data:`FLARE_TAU`), the pitch reference rises by :data:`FLARE_PITCH` and the speed
-  reference falls to :data:`FLARE_SPEED`.
+- Landing: track a 7 deg path aimed ``aim_short`` before the mark at ``approach_speed``
+  and the runway centre line; the flare starts on the time to touchdown (radar height
+  over sink rate) or a height, follows an exponential height reference whose time
+  constant is the time to touchdown at its start, and ramps the speed and pitch
+  references (:class:`LandingGuidance`, constants tuned on the validation split).
+- ForcedLanding: energy guidance on the power-off glide design: at every step the glide
+  speed whose trimmed glide ratio reaches the aim point, the height free (a glider below
+  its path must fly faster, not pitch up); the flare as Landing's, with a second set of
+  gains that regulates the height.
 
 The state comes from the true state (``estimator="none"``, via ``update_info``) or from
 an extended Kalman filter (:class:`StateEstimator`) that knows about wind: it estimates the
-horizontal wind with the 13 states, predicts by integrating the nonlinear model in that
+vertical wind with the 13 states, predicts by integrating the nonlinear model in that
 wind with the measured actuator positions, and fuses the air data, attitude, GPS, sink
 rate, ground speed and, on the landing tasks, the radar altimeter. The controller acts on
 one aircraft or on a batch (``predict`` on (n, k) observations: one independent
@@ -313,7 +317,7 @@ class LQRController:
 
     Parameters
     ----------
-    task : {"Stabilize", "Recovery", "Landing"}
+    task : {"Stabilize", "Recovery", "Landing", "ForcedLanding"}
     estimator : {"ekf", "none"}
         ``none``: the full-state variant (reads ``info["state"]`` via :meth:`update_info`).
     preset_name : str
