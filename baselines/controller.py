@@ -75,7 +75,7 @@ class LandingGuidance:
     ``flare_ramp`` seconds, to ``flare_speed`` and ``flare_pitch`` above the trim.
     """
 
-    approach_speed: float = 38.0  # m/s
+    approach_speed: float = 38.0  # m/s (ForcedLanding: the slowest glide speed it picks)
     aim_short: float = 100.0  # m: the path aims this far short of the mark (the float)
     flare_time: float = 0.0  # s of time to touchdown that start the flare (0: height only)
     flare_height: float = 5.0  # m: the flare starts at this height at the latest
@@ -85,6 +85,10 @@ class LandingGuidance:
     flare_ramp: float = 0.0  # s over which the speed and pitch references move
     flare_tau_min: float = 0.8  # s: the exponential's time constant at the least
     speed_rate: float = 0.0  # m/s^2: the approach speed reference's rate limit (0: none)
+    # ForcedLanding: below dive_height the glide speeds up to at least dive_speed, the
+    # kinetic energy the flare trades for lift (0: no dive)
+    dive_height: float = 0.0  # m
+    dive_speed: float = 42.0  # m/s
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -639,7 +643,10 @@ class LQRController:
             self._started_plan[new] = True
         lo, hi = self._glide_ratio[0], self._glide_ratio[-1]
         ratio = np.clip((to_go - g.aim_short) / np.maximum(h, 1.0), lo, hi)
-        speed = np.interp(ratio, self._glide_ratio, self._glide_speed)
+        # no slower than approach_speed, nor than dive_speed below dive_height: the flare
+        # needs the speed it trades for lift
+        floor = np.where(h < g.dive_height, g.dive_speed, g.approach_speed)
+        speed = np.maximum(np.interp(ratio, self._glide_ratio, self._glide_speed), floor)
         # the cross-track error shrinks in proportion to the distance to go
         wanted = self._plan_cross * np.clip(to_go / self._plan_to_go, 0.0, 1.0)
         return speed, 1.0 / ratio, x[:, S.YE] + cross - wanted

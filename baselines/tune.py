@@ -44,13 +44,15 @@ _LANDING: dict[str, tuple[float, float]] = {
 }
 SPACES: dict[str, dict[str, tuple[float, float]]] = {
     "Landing": _LANDING,
-    # engine out: the speed is the guidance's (energy), the aim may lie past the mark,
-    # the glide speed reference's rate limit is searched too
-    # and the flare starts from the power-off glide's nose-down trim (-13 to -16 deg), so
-    # it may need a larger pitch offset, higher up
-    "ForcedLanding": {**_LANDING, "aim_short": (-100.0, 300.0), "speed_rate": (0.2, 4.0),
-                      "flare_pitch": (0.0, 25 * _DEG), "flare_height": (1.0, 30.0),
-                      "flare_time": (0.0, 5.0)},
+    # engine out: the speed is the guidance's (energy, no slower than approach_speed;
+    # a dive to dive_speed below dive_height), the aim may lie past the mark, and the
+    # flare starts from the power-off glide's nose-down trim (-13 to -16 deg), so it
+    # may need a larger pitch offset, higher up, at a higher speed
+    "ForcedLanding": {**_LANDING, "approach_speed": (28.0, 46.0), "aim_short": (-100.0, 300.0),
+                      "speed_rate": (0.2, 4.0), "flare_pitch": (0.0, 20 * _DEG),
+                      "flare_height": (1.0, 30.0), "flare_time": (0.0, 5.0),
+                      "flare_speed": (28.0, 40.0), "dive_height": (0.0, 150.0),
+                      "dive_speed": (32.0, 50.0)},
 }
 
 
