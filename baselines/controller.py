@@ -110,8 +110,14 @@ GUIDANCE: dict[str, LandingGuidance] = {
         flare_target=-0.6588, flare_speed=27.91, flare_pitch=0.1483, flare_ramp=0.8878,
         flare_tau_min=1.414,
     ),
-    "ForcedLanding": LandingGuidance(flare_speed=26.0, flare_time=2.5, flare_ramp=1.5,
-                                     speed_rate=0.5),
+    # the best of 100 TPE trials on 30 validation cases per level: it lands none of them
+    # (results/lqr/guidance_forcedlanding.json; the README says why)
+    "ForcedLanding": LandingGuidance(
+        approach_speed=45.97, aim_short=89.23, flare_time=0.2565,
+        flare_height=24.41, flare_target=-0.3918, flare_speed=38.41,
+        flare_pitch=0.1695, flare_ramp=2.54, flare_tau_min=0.6998, speed_rate=3.173,
+        dive_height=89.08, dive_speed=48.82,
+    ),
 }
 
 # the task features the guidance reads (besides the sink rate)

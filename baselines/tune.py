@@ -4,8 +4,9 @@
 
 Each trial flies the LQR + EKF with one :class:`~baselines.controller.LandingGuidance`
 over ``--cases`` cases of the v1 validation split at light and moderate turbulence (one
-batch: :func:`alsr_gym.evaluation.evaluate_batch`) and scores the mean success rate (the
-mean touchdown score breaks ties). The test split is never flown. Writes
+batch: :func:`alsr_gym.evaluation.evaluate_batch`) and scores the mean success rate plus
+a hundredth of the share of touchdown criteria met (sink rate, ground speed, distance:
+partial credit that guides the search while nothing succeeds). The test split is never flown. Writes
 ``guidance_<task>.json`` (the best constants, the study's budget, seed and wall clock,
 the command) and ``guidance_<task>.md`` (the ten best trials); the constants shipped in
 :data:`baselines.controller.GUIDANCE` are that file's. Needs the ``tune`` extra (optuna).
@@ -63,9 +64,26 @@ def score(task: str, guidance: LandingGuidance, cases: int, estimator: str = "ek
     res = evaluate_batch(ctrl, task, LEVELS, cases, set_version="v1", split=split)
     per = {lv: float(np.mean([r["success"] for r in res[k * cases:(k + 1) * cases]]))
            for k, lv in enumerate(LEVELS)}
-    # ties: the closer the failed touchdowns came (return per episode, scaled small)
-    tie = 1e-5 * float(np.mean([r["return"] for r in res]))
-    return float(np.mean(list(per.values()))) + tie, per
+    # partial credit, below one success: the share of the touchdown criteria met (sink
+    # rate, ground speed, distance from the mark) over the episodes
+    return float(np.mean(list(per.values()))) + 0.01 * partial_credit(task, res), per
+
+
+def partial_credit(task: str, res: list[dict[str, Any]]) -> float:
+    """Mean share, over episodes, of the touchdown criteria met (0 without a touchdown)."""
+    from alsr_gym.envs.tasks import forced_landing, landing
+
+    far = forced_landing.MAX_DISTANCE if task == "ForcedLanding" else landing.MAX_DISTANCE
+    met = []
+    for r in res:
+        sink, dist = r.get("touchdown_sink_rate", math.nan), r.get("distance_from_mark", math.nan)
+        speed = r.get("touchdown_ground_speed", math.nan)
+        if not math.isfinite(sink):
+            met.append(0.0)
+            continue
+        met.append((float(sink <= landing.MAX_SINK) + float(speed <= landing.MAX_GROUND_SPEED)
+                    + float(dist <= far)) / 3.0)
+    return float(np.mean(met))
 
 
 def study(task: str, trials: int, cases: int, seed: int, estimator: str) -> Any:
