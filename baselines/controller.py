@@ -110,13 +110,13 @@ GUIDANCE: dict[str, LandingGuidance] = {
         flare_target=-0.6588, flare_speed=27.91, flare_pitch=0.1483, flare_ramp=0.8878,
         flare_tau_min=1.414,
     ),
-    # the best of 100 TPE trials on 30 validation cases per level: it lands none of them
-    # (results/lqr/guidance_forcedlanding.json; the README says why)
+    # the best of 100 TPE trials on 30 validation cases per level (success, then the share
+    # of touchdown criteria met): it lands none of them (results/lqr/guidance_forcedlanding.*)
     "ForcedLanding": LandingGuidance(
-        approach_speed=45.97, aim_short=89.23, flare_time=0.2565,
-        flare_height=24.41, flare_target=-0.3918, flare_speed=38.41,
-        flare_pitch=0.1695, flare_ramp=2.54, flare_tau_min=0.6998, speed_rate=3.173,
-        dive_height=89.08, dive_speed=48.82,
+        approach_speed=29.63, aim_short=113.8, flare_time=1.179, flare_height=11.73,
+        flare_target=-1.778, flare_speed=34.61, flare_pitch=0.1152,
+        flare_ramp=0.7277, flare_tau_min=2.245, speed_rate=3.985, dive_height=56.48,
+        dive_speed=48.09,
     ),
 }
 
