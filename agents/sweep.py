@@ -28,6 +28,8 @@ from typing import Any
 from .config import CONFIGS, PPOConfig, residual_config
 
 AGENTS = ("ppo", "residual")
+THREAD_VARS = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+               "MKL_NUM_THREADS")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -70,7 +72,6 @@ def state_of(folder: Path, config: PPOConfig) -> str:
 
 def run_job(job: Job, out: str) -> dict[str, Any]:
     """Train one job to its config's step count (resuming what a previous sweep left)."""
-    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
     from . import checkpoint
     from .ppo import train
 
@@ -105,11 +106,14 @@ def sweep(jobs: list[Job], out: Path, workers: int | None, address: str | None) 
     import ray
 
     out.mkdir(parents=True, exist_ok=True)
+    # one thread per job for the compiled core and BLAS, set before a worker imports them:
+    # a job's batched EKF and Jacobians slowed several-fold with threads competing
+    env = {"env_vars": {v: "1" for v in THREAD_VARS}}
     if address is None:
         ray.init(num_cpus=workers or os.cpu_count(), include_dashboard=False,
-                 log_to_driver=False)
+                 log_to_driver=False, runtime_env=env)
     else:
-        ray.init(address=address, log_to_driver=False)
+        ray.init(address=address, log_to_driver=False, runtime_env=env)
     remote = ray.remote(num_cpus=1, max_retries=0)(run_job)
     todo = [j for j in jobs if state_of(out / j.name, j.config) != "done"]
     print(f"sweep: {len(jobs)} jobs, {len(jobs) - len(todo)} already done, "

@@ -85,9 +85,6 @@ def run_trial(config: PPOConfig, seed: int, folder: str, steps: int, chunks: int
 
 def _remote_trial(config: PPOConfig, seed: int, folder: str, steps: int, chunks: int,
                   cases: int) -> list[float]:
-    import os
-
-    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
     return run_trial(config, seed, folder, steps, chunks, cases)
 
 
@@ -144,10 +141,14 @@ def study(task: str, trials: int, steps: int, chunks: int, cases: int, seed: int
     # intermediate scores fall below the median is recorded as pruned)
     import ray
 
+    from .sweep import THREAD_VARS
+
+    env = {"env_vars": {v: "1" for v in THREAD_VARS}}
     if address is None:
-        ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+        ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False,
+                 runtime_env=env)
     else:
-        ray.init(address=address, log_to_driver=False)
+        ray.init(address=address, log_to_driver=False, runtime_env=env)
     remote = ray.remote(num_cpus=1, max_retries=0)(_remote_trial)
     try:
         pending: dict[Any, Any] = {}
