@@ -13,7 +13,8 @@ median pruner, which stops trials below the median of the earlier ones at the sa
 TPE sampler, seeded. With ``--workers`` > 1 or ``--address``, trials run in parallel as
 Ray tasks (an embedded instance, or a cluster) sharing one Optuna study in the driver.
 
-Writes ``OUT/<task>/study.json`` (every trial: parameters, scores per leg, state, wall
+Writes (each trial's run folder ``OUT/<task>/trial_<n>/`` is removed at the end unless
+``--keep-trials``) ``OUT/<task>/study.json`` (every trial: parameters, scores per leg, state, wall
 clock; the best trial and the command) and ``OUT/<task>/best_config.json`` (the best
 trial's full PPOConfig, loadable by ``train.py --set`` or
 :meth:`agents.config.PPOConfig.from_dict`). Needs the ``tune`` extra (optuna, ray).
@@ -183,6 +184,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default="runs/tune")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--address", default=None, help="an existing Ray cluster")
+    p.add_argument("--keep-trials", action="store_true",
+                   help="keep each trial's run folder (default: removed once scored)")
     args = p.parse_args(argv)
     if args.trials < 1 or args.steps < 1 or not 1 <= args.chunks <= args.steps:
         p.error("--trials and --steps must be >= 1, --chunks in [1, --steps]")
@@ -231,6 +234,9 @@ def main(argv: list[str] | None = None) -> int:
     }
     (out / "study.json").write_text(json.dumps(record, indent=1) + "\n")
     (out / "best_config.json").write_text(json.dumps(best_cfg.to_dict(), indent=1) + "\n")
+    if not args.keep_trials:
+        for t in st.trials:
+            shutil.rmtree(out / f"trial_{t.number}", ignore_errors=True)
     print(f"best trial {best.number}: validation {best.value:.2f} with {best.params}")
     return 0
 
