@@ -468,7 +468,7 @@ def record_run(out: Path, argv: list[str] | None, wall: float, checkpoints: Path
 
     import alsr_gym
 
-    command = "python -m agents.compare " + " ".join(sys.argv[1:] if argv is None else argv)
+    command = " ".join(["python -m agents.compare", *(sys.argv[1:] if argv is None else argv)])
     try:
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                                 text=True, check=False).stdout.strip() or None
