@@ -472,7 +472,9 @@ def record_run(out: Path, argv: list[str] | None, wall: float, checkpoints: Path
     try:
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                                 text=True, check=False).stdout.strip() or None
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+        # changes to tracked files, the output folder's own aside
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--",
+                                ".", f":(exclude){out.resolve()}"],
                                capture_output=True, text=True, check=False).stdout.strip()
         if commit and dirty:
             commit += " with uncommitted changes"
