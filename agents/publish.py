@@ -23,7 +23,7 @@ import tempfile
 from pathlib import Path
 
 from alsr_gym import ENV_VERSION
-from alsr_gym.evaluation import evaluate, summarize
+from alsr_gym.evaluation import evaluate_batch, summarize
 
 from .ppo import PPOPolicy
 
@@ -79,7 +79,7 @@ def publish(runs: list[str], dest: str | Path = "checkpoints/v1",
             shutil.rmtree(old, ignore_errors=True)
         pol = PPOPolicy.load(out)
         task = ck.task
-        s = summarize(evaluate(pol, task, LEVEL, CASES, set_version=SET[0], split=SET[1]))
+        s = summarize(evaluate_batch(pol, task, LEVEL, CASES, set_version=SET[0], split=SET[1]))
         published[src.name] = {"task": task, "turbulence": LEVEL, "cases": CASES,
                                "success": s.success, "return": s.metrics["return"][0],
                                "env_version": ENV_VERSION, "evaluation_set": " ".join(SET)}
@@ -106,9 +106,9 @@ def rescore(dest: str | Path, only: str | None = None) -> dict[str, dict[str, ob
         version = str(e["env_version"])
         set_version, _, split = str(e.get("evaluation_set", "v0")).partition(" ")
         pol = PPOPolicy.load(Path(dest) / name, base_preset=ENV_PRESETS[version])
-        s = summarize(evaluate(pol, str(e["task"]), str(e["turbulence"]), int(e["cases"]),
-                               version=version, set_version=set_version,
-                               split=split or None))
+        s = summarize(evaluate_batch(pol, str(e["task"]), str(e["turbulence"]),
+                                     int(e["cases"]), version=version,
+                                     set_version=set_version, split=split or None))
         print(f"{name}: success {e['success']:.2f} -> {s.success:.2f}, return "
               f"{e['return']:.2f} -> {s.metrics['return'][0]:.2f}")
         e["success"], e["return"] = s.success, s.metrics["return"][0]

@@ -11,7 +11,7 @@ import pytest
 pytest.importorskip("stable_baselines3")
 pytest.importorskip("control")
 
-from agents import compare  # noqa: E402
+from agents import compare
 
 
 def test_workers_give_the_same_tables(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -26,7 +26,8 @@ def test_workers_give_the_same_tables(tmp_path: Path, capsys: pytest.CaptureFixt
     assert a == b and "v1 test" in a
     run = json.loads((tmp_path / "two" / "run.json").read_text())
     assert run["command"].startswith("python -m agents.compare") and run["wall_clock_s"] > 0
-    assert "Written by `python -m agents.compare" in (tmp_path / "two" / "comparison.md").read_text()
+    md = (tmp_path / "two" / "comparison.md").read_text()
+    assert "Written by `python -m agents.compare" in md
 
 
 def test_tasks_must_exist_in_the_env_version(capsys: pytest.CaptureFixture[str]) -> None:

@@ -11,7 +11,7 @@ import pytest
 pytest.importorskip("stable_baselines3")
 
 from agents.config import CONFIGS
-from agents.evaluate import RandomPolicy, evaluate, summarize
+from agents.evaluate import RandomPolicy, evaluate, evaluate_batch, summarize
 from agents.ppo import PPOPolicy, train
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -69,8 +69,8 @@ def test_shipped_checkpoint_reproduces_its_metrics(name: str, entry: dict) -> No
     pol = PPOPolicy.load(CHECKPOINTS / name, base_preset=ENV_PRESETS[version])
     set_version, _, split = entry.get("evaluation_set", "v0").partition(" ")
     s = summarize(
-        evaluate(pol, entry["task"], entry["turbulence"], entry["cases"], version=version,
-                 set_version=set_version, split=split or None)
+        evaluate_batch(pol, entry["task"], entry["turbulence"], entry["cases"],
+                       version=version, set_version=set_version, split=split or None)
     )
     assert abs(s.success * s.n - entry["success"] * entry["cases"]) <= 1
     assert s.metrics["return"][0] == pytest.approx(entry["return"], rel=0.02, abs=1.0)
