@@ -211,9 +211,19 @@ def compare(
         import os
 
         jobs.sort(key=lambda j: -progress.cost[j[0], j[1]])
-        # one compiled-core thread per worker process: the processes share the cores
+        # one compiled-core thread per worker process (the processes share the cores): in
+        # the environment the workers start with, restored at once (numba in this process
+        # refuses a thread count that changes under it)
+        saved = os.environ.get("NUMBA_NUM_THREADS")
         os.environ["NUMBA_NUM_THREADS"] = "1"
-        with mp.get_context("spawn").Pool(workers) as pool:
+        try:
+            pool = mp.get_context("spawn").Pool(workers)
+        finally:
+            if saved is None:
+                del os.environ["NUMBA_NUM_THREADS"]
+            else:
+                os.environ["NUMBA_NUM_THREADS"] = saved
+        with pool:
             for task, kind, rows, seconds in pool.imap_unordered(_score_unit, jobs):
                 done[task, kind] = rows
                 progress(task, kind, seconds)
