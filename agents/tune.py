@@ -192,7 +192,7 @@ def main(argv: list[str] | None = None) -> int:
     if not 1 <= args.cases <= 1000 or args.workers < 1:
         p.error("--cases must be in [1, 1000] and --workers >= 1")
     try:
-        import optuna  # noqa: F401
+        import optuna
     except ImportError:
         p.error("needs optuna: pip install 'alsr-gym[tune]'")
     out = Path(args.out) / args.task.lower()
@@ -208,16 +208,8 @@ def main(argv: list[str] | None = None) -> int:
     best = max(complete, key=lambda t: t.value)
     base = CONFIGS[args.task]
 
-    class _Fixed:  # replays the best trial's parameters through sample()
-        def __init__(self, params: dict[str, Any]) -> None:
-            self.params = params
-
-        def suggest_categorical(self, name: str, _choices: Any) -> Any:
-            return self.params[name]
-
-        suggest_float = suggest_int = lambda self, name, *_a, **_k: self.params[name]
-
-    changes = sample(_Fixed(best.params), base)
+    # the best trial's parameters replayed through sample()
+    changes = sample(optuna.trial.FixedTrial(best.params), base)
     best_cfg = dataclasses.replace(base, **changes, version=f"{base.version}-tuned")
     command = "python -m agents.tune " + " ".join(argv if argv is not None else sys.argv[1:])
     record = {

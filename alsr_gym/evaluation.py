@@ -196,13 +196,13 @@ def evaluate_batch(
 
     def load(i: int) -> None:
         nonlocal following
-        seed, opts = cases[following if following < len(cases) else int(slot_case[i])]
-        b.reset_env(i, seed, opts)
         if following < len(cases):
             slot_case[i] = following
             following += 1
         else:
-            slot_case[i] = -1  # idle: flies its last case again, unscored
+            slot_case[i] = -1  # idle: flies the last case again, unscored
+        seed, opts = cases[int(slot_case[i])]
+        b.reset_env(i, seed, opts)
         ret[i], steps[i], start[i] = 0.0, 0, True
 
     for i in range(n):

@@ -198,10 +198,6 @@ class StateEstimator:
         self._h = np.zeros((n, N_Z, N_EKF))
         self._count = np.zeros(n, dtype=np.int64)
 
-    @property
-    def n(self) -> int:
-        return len(self.x)
-
     def reset(self, rows: np.ndarray, z: np.ndarray) -> None:
         """Start the filters ``rows`` from measurements z (len(rows), 16): air data to
         body velocity, the rest as measured, no wind."""
