@@ -40,6 +40,10 @@ class PPOConfig:
     eval_set: str = "v1"
     residual: bool = False
     residual_scale: float = 0.3
+    # a curriculum on the start (the landing tasks, agents.curriculum): over this share of
+    # total_timesteps the starts' distance from the mark grows from a quarter of the
+    # task's to all of it (0: the task's own starts throughout)
+    start_curriculum: float = 0.0
     env_kwargs: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -82,6 +86,14 @@ class PPOConfig:
                 f"PPOConfig.net_arch must be a non-empty list of layer sizes in [1, 4096], "
                 f"got {arch!r}"
             )
+        if self.start_curriculum > 0:
+            from .curriculum import CURRICULA
+
+            if self.task not in CURRICULA:
+                raise ValueError(
+                    f"PPOConfig.start_curriculum: the start curriculum is for "
+                    f"{sorted(CURRICULA)}, not {self.task}"
+                )
         if not isinstance(self.env_kwargs, dict):
             raise TypeError(f"PPOConfig.env_kwargs must be a dict, got {self.env_kwargs!r}")
         from alsr_gym.envs.batch import make_options
@@ -154,6 +166,7 @@ _FLOAT_RANGES = (
     ("max_grad_norm", 0.0, 1e6, True),
     ("log_std_init", -20.0, 2.0, False),  # SB3 clamps log std to [-20, 2]
     ("residual_scale", 0.0, 2.0, True),  # actions are in [-1, 1]
+    ("start_curriculum", 0.0, 1.0, False),
 )
 
 

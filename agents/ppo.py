@@ -362,6 +362,28 @@ def train(
     if new_curve:
         with open(curve_path, "w", newline="") as f:
             csv.writer(f).writerow(["timesteps", "wall_s", "eval_success", "eval_return"])
+    class Curriculum(BaseCallback):
+        """The start curriculum's scale at the current step (agents.curriculum)."""
+
+        def __init__(self, hook: Any) -> None:
+            super().__init__()
+            self.hook = hook
+
+        def _on_step(self) -> bool:
+            self.hook.scale = scale_at(self.num_timesteps / config.total_timesteps,
+                                       config.start_curriculum)
+            return True
+
+    callbacks: list[Any] = []
+    if config.start_curriculum > 0:
+        from .curriculum import StartCurriculum, base_env, scale_at
+
+        base = base_env(venv)
+        hook = StartCurriculum(config.task, base.batch.params)
+        hook.scale = scale_at(model.num_timesteps / config.total_timesteps,
+                              config.start_curriculum)
+        base.reset_hook = hook
+        callbacks.append(Curriculum(hook))
     evaluator = FixedSetEval()
     start_steps = int(model.num_timesteps)
     interrupted = False
@@ -370,7 +392,7 @@ def train(
             try:
                 model.learn(
                     total_timesteps=total,
-                    callback=[evaluator, Checkpoint(config.eval_freq * 2)],
+                    callback=[evaluator, Checkpoint(config.eval_freq * 2), *callbacks],
                     progress_bar=progress_bar,
                     reset_num_timesteps=ck is None,
                     tb_log_name="ppo",

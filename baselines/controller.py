@@ -13,9 +13,22 @@ Guidance (classical, on top of the SAS, giving the references it tracks):
   constant is the time to touchdown at its start, and ramps the speed and pitch
   references (:class:`LandingGuidance`, constants tuned on the validation split).
 - ForcedLanding: energy guidance on the power-off glide design: at every step the glide
-  speed whose trimmed glide ratio reaches the aim point, the height free (a glider below
-  its path must fly faster, not pitch up); the flare as Landing's, with a second set of
-  gains that regulates the height.
+  speed whose trimmed glide ratio reaches the aim point from the flare's height, between
+  ``approach_speed`` and ``speed_max``, the height free (a glider below its path must fly
+  faster, not pitch up). A start too high for even the slow glide (the power-off glides
+  reach 2.5:1 at 30 m/s to 4:1 at 58 m/s; the speed above ``approach_speed`` counts as
+  height to lose) is met by stretching the path: a leg ``stretch_angle`` off the bearing
+  to the mark until the glide, after the turn back, reaches the aim point; then homing on
+  the mark, wings level from ``final_height`` down. Turns are coordinated: an outer loop on the
+  heading gives the bank (1.5 x the heading error, at most the bank of a turn at
+  ``turn_rate``) and the SAS tracks that bank with the turn's yaw and pitch rates. The
+  flare is an attitude flare with its own gains: the pitch reference rises at
+  ``flare_rate`` to ``flare_pitch``, the collective by ``flare_collective`` over
+  ``flare_ramp`` s from ``cushion_height`` down, the speed, vertical speed, height and rotor speed left free (the
+  open-loop optimum of the flare from a 36 m/s glide, found by differential evolution,
+  is such a late, fast rotation, about 25 deg in the last second, with the collective
+  raised 4-5 deg on the rotor speed the rotation had built up).
+- Recovery's bank and pitch errors are saturated (:data:`ATTITUDE_ERROR_LIMIT`).
 
 The state comes from the true state (``estimator="none"``, via ``update_info``) or from
 an extended Kalman filter (:class:`StateEstimator`) that knows about wind: it estimates the
@@ -89,6 +102,24 @@ class LandingGuidance:
     # kinetic energy the flare trades for lift (0: no dive)
     dive_height: float = 0.0  # m
     dive_speed: float = 42.0  # m/s
+    # an attitude flare (flare_rate > 0, ForcedLanding): from the flare's start the pitch
+    # reference rises at flare_rate from the pitch there to flare_pitch (absolute, not an
+    # offset), and the speed, vertical speed and height are left free: the power-off
+    # glide's sink is arrested by rotating the aircraft, not by tracking a height
+    flare_rate: float = 0.0  # rad/s
+    flare_collective: float = 0.0  # rad: the attitude flare's collective rise (flare_ramp s)
+    cushion_height: float = 3.0  # m: ... from this height above the ground
+    # ForcedLanding's path stretching (stretch_angle > 0): while the glide at
+    # stretch_speed would overshoot the aim point from here (and above stretch_floor),
+    # fly stretch_angle off the bearing to the mark, to the side the aircraft started on,
+    # else home on the mark; the heading reference turns at turn_rate at most and is held
+    # from the flare on. (stretch_angle 0: the straight line from the start to the mark.)
+    stretch_angle: float = 0.0  # rad
+    stretch_floor: float = 80.0  # m
+    stretch_speed: float = 0.0  # m/s: the glide whose reach ends the stretch (0: approach)
+    speed_max: float = 78.0  # m/s: the engine-out plan's fastest glide (short of the mark)
+    final_height: float = 30.0  # m: wings level and the heading held below it (ForcedLanding)
+    turn_rate: float = 0.1  # rad/s
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -96,9 +127,11 @@ class LandingGuidance:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise ValueError(f"LandingGuidance.{f.name} must be a finite number, got {v!r}")
         if (self.flare_tau_min <= 0 or self.approach_speed <= 0 or self.flare_height < 0
-                or self.flare_time < 0 or self.flare_ramp < 0 or self.speed_rate < 0):
+                or self.flare_time < 0 or self.flare_ramp < 0 or self.speed_rate < 0
+                or self.flare_rate < 0 or self.stretch_angle < 0 or self.turn_rate <= 0):
             raise ValueError("LandingGuidance: flare_tau_min and approach_speed must be > 0; "
-                             "flare_height, flare_time and flare_ramp >= 0")
+                             "flare_height, flare_time, flare_ramp, speed_rate, flare_rate "
+                             "and stretch_angle >= 0; turn_rate > 0")
 
 
 # the guidance of each landing task (tuned on the validation split, see baselines.tune)
@@ -113,12 +146,20 @@ GUIDANCE: dict[str, LandingGuidance] = {
     # the best of 100 TPE trials on 30 validation cases per level (success, then the share
     # of touchdown criteria met): it lands none of them (results/lqr/guidance_forcedlanding.*)
     "ForcedLanding": LandingGuidance(
-        approach_speed=29.63, aim_short=113.8, flare_time=1.179, flare_height=11.73,
-        flare_target=-1.778, flare_speed=34.61, flare_pitch=0.1152,
-        flare_ramp=0.7277, flare_tau_min=2.245, speed_rate=3.985, dive_height=56.48,
-        dive_speed=48.09,
+        approach_speed=33.75, aim_short=28, flare_time=1.434, flare_height=17.39,
+        flare_pitch=0.1232, flare_rate=0.5661, speed_rate=1.551, dive_height=76.19,
+        dive_speed=41.01, speed_max=58, stretch_angle=0.9, stretch_floor=197,
+        stretch_speed=34.88, turn_rate=0.1244, flare_collective=0.08, flare_ramp=0.3,
+        cushion_height=2,
     ),
 }
+
+# Recovery: the bank and pitch errors the SAS acts on are saturated at 25 and 15 deg. The
+# gains are linear; a 30-90 deg upset would otherwise drive every control to its limit at
+# once, and through the actuators' rate limits excite a roll-pitch limit cycle (roll rates
+# of 150-250 deg/s) that leaves the envelope within 2 s: 6 of 200 still-air validation
+# upsets did so without the limits, none with them (chosen on the v1 validation split).
+ATTITUDE_ERROR_LIMIT: dict[str, tuple[float, float]] = {"Recovery": (25 * _DEG, 15 * _DEG)}
 
 # the task features the guidance reads (besides the sink rate)
 _GUIDANCE_FEATURES = {
@@ -510,6 +551,9 @@ class LQRController:
         self._flare_h = np.zeros(n)  # the flare's height reference
         self._flare_tau = np.ones(n)  # its time constant
         self._pitch_offset = np.zeros(n)
+        self._flare_theta = np.zeros(n)  # the attitude flare's pitch at its start
+        self._h_agl = np.zeros(n)  # the height above the ground the guidance used
+        self._cushion_t = np.zeros(n)  # s since the cushion started
         self._psi_offset = np.zeros(n)
         # the engine-out approach plan (ForcedLanding)
         self._started_plan = np.zeros(n, dtype=np.bool_)
@@ -519,6 +563,13 @@ class LQRController:
         self._plan_slope = np.zeros(n)
         self._plan_cross = np.zeros(n)
         self._plan_to_go = np.ones(n)
+        self._plan_bearing = np.zeros(n)  # the bearing to the mark at the start (psi = 0)
+        self._plan_side = np.ones(n)  # the side path stretching turns to
+        self._psi_cmd = np.zeros(n)  # the heading reference (held in the flare)
+        self._psi_rate = np.zeros(n)  # the coordinated turn's heading rate
+        self._bank = np.zeros(n)  # and its bank
+        self._stretching = np.zeros(n, dtype=np.bool_)  # on the path-stretching leg
+        self._holding = np.zeros(n, dtype=np.bool_)  # wings level, the heading held
         self._true_state: np.ndarray | None = None
         if self.estimator is not None:
             self.estimator.resize(n)
@@ -592,6 +643,7 @@ class LQRController:
         h_agl = h if self.estimator is None else np.where(
             radar_ok, feat[:, self._feature["radar height"]] * level, h
         )
+        self._h_agl = h_agl
         sink = np.maximum(z[:, 13], 1e-3)
         ttd = h_agl / sink
         start = ~self._flaring & ((h_agl <= g.flare_height) | (ttd <= g.flare_time))
@@ -600,12 +652,20 @@ class LQRController:
             self._flare_t[start] = 0.0
             self._flare_h[start] = h_agl[start]
             self._flare_tau[start] = np.maximum(ttd[start], g.flare_tau_min)
+            self._flare_theta[start] = x[start, S.THETA]
         fl = self._flaring
         ramp = np.clip(self._flare_t / g.flare_ramp, 0.0, 1.0) if g.flare_ramp > 0 else 1.0
-        self._pitch_offset = np.where(fl, ramp * g.flare_pitch, 0.0)
-        if self.task == "ForcedLanding":
-            approach, slope, y_path = self._glide_plan(x, to_go, h, feat)
+        if g.flare_rate > 0:
+            # the attitude flare: the pitch reference itself (predict sets it absolute)
+            theta = np.minimum(self._flare_theta + g.flare_rate * self._flare_t,
+                               np.maximum(g.flare_pitch, self._flare_theta))
+            self._pitch_offset = np.where(fl, theta, 0.0)
         else:
+            self._pitch_offset = np.where(fl, ramp * g.flare_pitch, 0.0)
+        if self.task == "ForcedLanding":
+            approach, slope, y_path, psi_ref = self._glide_plan(x, to_go, h, feat, sink)
+        else:
+            psi_ref = zero
             approach, slope, y_path = np.full(n, g.approach_speed), math.tan(GLIDE), zero
         if g.speed_rate > 0:
             # from the airspeed at the start towards the approach speed, rate-limited
@@ -615,7 +675,10 @@ class LQRController:
             step = g.speed_rate * self.dt
             self._v_cmd = self._v_cmd + np.clip(approach - self._v_cmd, -step, step)
             approach = self._v_cmd
-        v_ref = np.where(fl, approach + ramp * (g.flare_speed - approach), approach)
+        if g.flare_rate > 0:
+            v_ref = np.where(fl, z[:, 0], approach)  # the attitude flare: the speed flown
+        else:
+            v_ref = np.where(fl, approach + ramp * (g.flare_speed - approach), approach)
         # the approach path aims short of the mark by the flare's float
         h_path = np.maximum(slope * np.maximum(to_go - g.aim_short, 0.0)
                             + g.flare_height * 0.5, g.flare_height * 0.5)
@@ -627,31 +690,88 @@ class LQRController:
         # the controller regulates its own height estimate: shift the flare's reference
         # by the estimate's offset from the measured height above the ground
         h_ref = np.where(fl, self._flare_h + (h - h_agl), h_path)
-        return v_ref, h_ref, zero, y_path, omega
+        return v_ref, h_ref, psi_ref, y_path, omega
 
-    def _glide_plan(self, x: np.ndarray, to_go: np.ndarray, h: np.ndarray,
-                    feat: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _glide_plan(
+        self, x: np.ndarray, to_go: np.ndarray, h: np.ndarray, feat: np.ndarray,
+        sink: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The engine-out approach of each row: (glide speed, path slope, cross-track
-        reference y_e). Energy guidance: at every step, the glide ratio that reaches the
-        aim point from here (clipped to what the power-off trims reach) and the speed
-        whose trimmed glide has it; laterally, the straight line from the start to the
-        mark."""
+        reference y_e, heading reference). Energy guidance: at every step, the glide ratio
+        that reaches the aim point from here (clipped to what the power-off trims reach)
+        and the speed whose trimmed glide has it; laterally, the straight line from the
+        start to the mark, or (``stretch_angle`` > 0) homing on the mark with the path
+        stretched while even the glide at ``approach_speed`` would overshoot."""
         g = self.guidance
         cross = feat[:, self._feature["cross-track error"]]
         new = ~self._started_plan
         if new.any():
             self._plan_cross[new] = cross[new]
             self._plan_to_go[new] = np.maximum(to_go[new], 1.0)
+            self._plan_bearing[new] = np.arctan2(cross[new], to_go[new])
+            self._plan_side[new] = np.where(cross[new] > 0.0, -1.0, 1.0)
+            self._psi_cmd[new] = 0.0
+            self._psi_rate[new] = 0.0
+            self._bank[new] = 0.0
+            self._stretching[new] = True
+            self._holding[new] = False
             self._started_plan[new] = True
         lo, hi = self._glide_ratio[0], self._glide_ratio[-1]
-        ratio = np.clip((to_go - g.aim_short) / np.maximum(h, 1.0), lo, hi)
+        if g.stretch_angle > 0:
+            dist = np.hypot(to_go, cross)
+            # the energy height over the approach glide: the speed above approach_speed
+            # is height the glide still has to lose
+            v = np.maximum(np.linalg.norm(x[:, :3], axis=1), 1.0)
+            h_energy = h + (v**2 - g.approach_speed**2) / (2 * 9.81)
+            ratio = np.clip((dist - g.aim_short) / np.maximum(h_energy - g.flare_height, 1.0),
+                            lo, hi)
+            # the bearing to the mark, relative to the start's heading reference
+            bearing = np.arctan2(cross, to_go) - self._plan_bearing
+            reach = np.interp(g.stretch_speed or g.approach_speed, self._glide_speed,
+                              self._glide_ratio)
+            # the turn back to the mark takes |heading error| / turn_rate, at the sink of
+            # the glide: end the stretch when the glide reaches from where that turn ends
+            back = np.abs((bearing - x[:, S.PSI] + math.pi) % (2 * math.pi) - math.pi)
+            # (half of it lost: the turn still closes on the mark); once ended, a stretch
+            # restarts only on the bearing and clearly short of the reach
+            h_turn = h_energy - g.flare_height - 0.5 * sink * back / g.turn_rate
+            after = (dist - g.aim_short) / np.maximum(h_turn, 1.0)
+            again = (ratio <= reach - 0.2) & (back < 10 * _DEG)
+            stretch = (h > g.stretch_floor) & (after <= reach) & (self._stretching | again)
+            self._stretching = stretch
+            # the stretching leg is stretch_angle off the bearing to the mark
+            want = bearing + np.where(stretch, self._plan_side * g.stretch_angle, 0.0)
+            # an outer loop on the heading: a coordinated turn's bank, proportional to the
+            # heading error, at most the bank of a turn at turn_rate, moving 10 deg/s at
+            # most; wings level in the flare, its heading held from its start
+            psi = x[:, S.PSI]
+            err = (want - psi + math.pi) % (2 * math.pi) - math.pi
+            most = np.arctan(v * g.turn_rate / 9.81)
+            # wings level from final_height down (no turn near the ground)
+            level = self._flaring | (h < g.final_height)
+            bank = np.where(level, 0.0, np.clip(1.5 * err, -most, most))
+            db = 10 * _DEG * self.dt
+            self._bank = self._bank + np.clip(bank - self._bank, -db, db)
+            self._psi_rate = 9.81 * np.tan(self._bank) / v
+            hold = level & (np.abs(self._bank) < 1e-9)
+            self._psi_cmd = np.where(hold & self._holding, self._psi_cmd, psi)
+            self._holding = hold
+            psi_ref = self._psi_cmd
+            y_path = x[:, S.YE]  # homing: no cross-track loop
+        else:
+            ratio = np.clip((to_go - g.aim_short) / np.maximum(h, 1.0), lo, hi)
         # no slower than approach_speed, nor than dive_speed below dive_height: the flare
         # needs the speed it trades for lift
         floor = np.where(h < g.dive_height, g.dive_speed, g.approach_speed)
-        speed = np.maximum(np.interp(ratio, self._glide_ratio, self._glide_speed), floor)
-        # the cross-track error shrinks in proportion to the distance to go
-        wanted = self._plan_cross * np.clip(to_go / self._plan_to_go, 0.0, 1.0)
-        return speed, 1.0 / ratio, x[:, S.YE] + cross - wanted
+        speed = np.minimum(
+            np.maximum(np.interp(ratio, self._glide_ratio, self._glide_speed), floor),
+            np.maximum(g.speed_max, floor))
+        if g.stretch_angle <= 0:
+            # the cross-track error shrinks in proportion to the distance to go
+            wanted = self._plan_cross * np.clip(to_go / self._plan_to_go, 0.0, 1.0)
+            y_path = x[:, S.YE] + cross - wanted
+            psi_ref = np.zeros(self._n)
+        return speed, 1.0 / ratio, y_path, psi_ref
 
     # -------------------------------------------------------------- interface
     def predict(
@@ -691,16 +811,45 @@ class LQRController:
         zs = x[:, _IDX] * _SIGN
         z_ref = x_trim[:, _IDX] * _SIGN
         z_ref[:, 8] = psi_ref  # heading
+        if self.task == "ForcedLanding" and self.guidance.stretch_angle > 0:
+            # the commanded turn, coordinated: its bank and yaw rate
+            bank = self._bank
+            z_ref[:, 6] = bank
+            cos_theta = np.cos(x[:, S.THETA])
+            z_ref[:, 4] = self._psi_rate * np.sin(bank) * cos_theta
+            z_ref[:, 5] = self._psi_rate * np.cos(bank) * cos_theta
         z_ref[:, 9] = h_ref  # altitude
         z_ref[:, 10] = y_ref  # cross-track position
         z_ref[:, 11] = om_ref
         v_min = float(self.sched.speeds[0])
         # slower than the slowest trim: a speed offset
         z_ref[:, 0] += np.minimum(v_ref - v_min, 0.0)
-        if self.task in GUIDANCE:
+        if self.task in GUIDANCE and self.guidance.flare_rate > 0:
+            # the attitude flare: its pitch reference; the speed, vertical speed and
+            # height free (their errors zero), at the trim of the airspeed flown
+            fl = self._flaring
+            z_ref[:, 7] = np.where(fl, self._pitch_offset, z_ref[:, 7])
+            for col in (0, 2, 9, 11):
+                z_ref[:, col] = np.where(fl, zs[:, col], z_ref[:, col])
+            # the cushion: below cushion_height the collective rises by flare_collective
+            # over flare_ramp s, spending the rotor's energy (its speed left free) on thrust
+            if self.guidance.flare_collective:
+                g = self.guidance
+                low = fl & (self._h_agl < g.cushion_height)
+                self._cushion_t = np.where(low, self._cushion_t + self.dt, 0.0)
+                rise = (np.clip(self._cushion_t / g.flare_ramp, 0.0, 1.0) if g.flare_ramp > 0
+                        else low.astype(float))
+                u_trim = u_trim.copy()
+                u_trim[:, C.THETA0] += rise * g.flare_collective
+        elif self.task in GUIDANCE:
             z_ref[:, 7] += self._pitch_offset  # nose up in the flare
         dz = zs - z_ref
         dz[:, 8] = (dz[:, 8] + math.pi) % (2 * math.pi) - math.pi
+        limits = ATTITUDE_ERROR_LIMIT.get(self.task)
+        if limits is not None:
+            # the bank and pitch errors the SAS acts on are saturated (see the constant)
+            dz[:, 6] = np.clip(dz[:, 6], -limits[0], limits[0])
+            dz[:, 7] = np.clip(dz[:, 7], -limits[1], limits[1])
         da = act - u_trim
         cmd = u_trim - np.einsum("nij,nj->ni", k, np.concatenate([dz, da], axis=1))
         if self.task == "Recovery":
@@ -715,4 +864,4 @@ class LQRController:
         return (action[0] if single else action), state
 
 
-__all__ = ["GUIDANCE", "NZ", "LQRController", "LandingGuidance", "StateEstimator", "ekf_update"]
+__all__ = ["ATTITUDE_ERROR_LIMIT", "GUIDANCE", "NZ", "LQRController", "LandingGuidance", "StateEstimator", "ekf_update"]

@@ -107,8 +107,19 @@ MAX_DEVIATION["ForcedLanding"] = tuple(
     math.inf if i == 9 else (1.0 if i == 11 else v)
     for i, v in enumerate(MAX_DEVIATION["Landing"])
 )
-MAX_DEVIATION[FLARE] = tuple(
-    1.0 if i == 11 else v for i, v in enumerate(MAX_DEVIATION["Landing"])
+MAX_DEVIATION[FLARE] = (
+    5.0,
+    3.0,
+    5.0,
+    10 * _DEG,
+    10 * _DEG,
+    10 * _DEG,
+    3 * _DEG,
+    2 * _DEG,
+    5 * _DEG,
+    math.inf,
+    5.0,
+    2.0,
 )
 # the largest acceptable command deviation: rudder, elevons, thrust, theta_0, A1, B1
 MAX_COMMAND = (15 * _DEG, 15 * _DEG, 15 * _DEG, 300.0, 2 * _DEG, 2 * _DEG, 2 * _DEG)

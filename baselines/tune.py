@@ -45,15 +45,22 @@ _LANDING: dict[str, tuple[float, float]] = {
 }
 SPACES: dict[str, dict[str, tuple[float, float]]] = {
     "Landing": _LANDING,
-    # engine out: the speed is the guidance's (energy, no slower than approach_speed;
-    # a dive to dive_speed below dive_height), the aim may lie past the mark, and the
-    # flare starts from the power-off glide's nose-down trim (-13 to -16 deg), so it
-    # may need a larger pitch offset, higher up, at a higher speed
-    "ForcedLanding": {**_LANDING, "approach_speed": (28.0, 46.0), "aim_short": (-100.0, 300.0),
-                      "speed_rate": (0.2, 4.0), "flare_pitch": (0.0, 20 * _DEG),
-                      "flare_height": (1.0, 30.0), "flare_time": (0.0, 5.0),
-                      "flare_speed": (28.0, 40.0), "dive_height": (0.0, 150.0),
-                      "dive_speed": (32.0, 50.0)},
+    # engine out: the speed is the guidance's (energy, between approach_speed and
+    # speed_max; no slower than dive_speed below dive_height), the path stretched by a
+    # leg stretch_angle off the bearing to the mark while the glide would overshoot, and
+    # an attitude flare (the pitch reference rising at flare_rate to flare_pitch, the
+    # collective cushion below cushion_height)
+    "ForcedLanding": {
+        "approach_speed": (32.0, 42.0), "aim_short": (0.0, 250.0),
+        "flare_time": (0.0, 3.0), "flare_height": (3.0, 25.0),
+        "flare_pitch": (0.0, 25 * _DEG), "flare_rate": (5 * _DEG, 45 * _DEG),
+        "speed_rate": (0.5, 5.0), "dive_height": (0.0, 100.0), "dive_speed": (32.0, 46.0),
+        "speed_max": (36.0, 60.0), "stretch_angle": (30 * _DEG, 100 * _DEG),
+        "stretch_floor": (50.0, 250.0), "stretch_speed": (30.0, 42.0),
+        "turn_rate": (0.05, 0.2), "final_height": (10.0, 80.0),
+        "flare_collective": (0.0, 8 * _DEG), "flare_ramp": (0.05, 1.0),
+        "cushion_height": (0.8, 5.0),
+    },
 }
 
 
@@ -66,7 +73,8 @@ def score(task: str, guidance: LandingGuidance, cases: int, estimator: str = "ek
            for k, lv in enumerate(LEVELS)}
     # partial credit, below one success: the share of the touchdown criteria met (sink
     # rate, ground speed, distance from the mark) over the episodes
-    return float(np.mean(list(per.values()))) + 0.01 * partial_credit(task, res), per
+    credit = graded_credit(res) if task == "ForcedLanding" else partial_credit(task, res)
+    return float(np.mean(list(per.values()))) + 0.01 * credit, per
 
 
 def partial_credit(task: str, res: list[dict[str, Any]]) -> float:
@@ -84,6 +92,27 @@ def partial_credit(task: str, res: list[dict[str, Any]]) -> float:
         met.append((float(sink <= landing.MAX_SINK) + float(speed <= landing.MAX_GROUND_SPEED)
                     + float(dist <= far)) / 3.0)
     return float(np.mean(met))
+
+
+def graded_credit(res: list[dict[str, Any]]) -> float:
+    """Mean, over episodes, of how near each touchdown came to the power-off landing's
+    criteria: the mean of min(1, limit / value) over sink rate, ground speed and distance
+    from the mark (0 without a ground contact). A graded variant of :func:`partial_credit`
+    that tells a 4 m/s sink from a 15 m/s one."""
+    from alsr_gym.envs.tasks import forced_landing, landing
+
+    limits = {"touchdown_sink_rate": landing.MAX_SINK,
+              "touchdown_ground_speed": landing.MAX_GROUND_SPEED,
+              "distance_from_mark": forced_landing.MAX_DISTANCE}
+    out = []
+    for r in res:
+        vals = [r.get(k, math.nan) for k in limits]
+        if not all(math.isfinite(v) for v in vals):
+            out.append(0.0)
+            continue
+        out.append(float(np.mean([min(1.0, lim / max(v, 1e-9))
+                                  for v, lim in zip(vals, limits.values(), strict=True)])))
+    return float(np.mean(out))
 
 
 def study(task: str, trials: int, cases: int, seed: int, estimator: str) -> Any:

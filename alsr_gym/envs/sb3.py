@@ -7,7 +7,7 @@ Env i seeded ``s`` equals a single env seeded ``s + i``.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -38,6 +38,13 @@ class AutogyroSB3VecEnv(VecEnv):
         self._actions = np.zeros((num_envs, k))
         self._episode_returns = np.zeros(num_envs)
         self._episode_lengths = np.zeros(num_envs, dtype=np.int64)
+        # reset_hook(i, generator) -> reset options of env i's next episode (or None): a
+        # training curriculum's starts, drawn from env i's own seeded generator
+        self.reset_hook: Callable[[int, np.random.Generator], dict[str, Any] | None] | None
+        self.reset_hook = None
+
+    def _hooked(self, i: int) -> dict[str, Any] | None:
+        return None if self.reset_hook is None else self.reset_hook(i, self.batch.rngs[i])
 
     def reset(self) -> np.ndarray:
         seeds = (
@@ -46,7 +53,12 @@ class AutogyroSB3VecEnv(VecEnv):
             else [self._seed + i for i in range(self.num_envs)]
         )
         for i in range(self.num_envs):
-            self.batch.reset_env(i, seeds[i], self._options[i] or None)
+            if self.reset_hook is not None and seeds[i] is not None:
+                # seed env i's generator first: the hook draws its start from it
+                self.batch.rngs[i] = np.random.default_rng(int(seeds[i]))
+                self.batch.reset_env(i, None, self._options[i] or self._hooked(i))
+            else:
+                self.batch.reset_env(i, seeds[i], self._options[i] or None)
         self._reset_seeds()
         self._reset_options()
         self._episode_returns[:] = 0.0
@@ -79,7 +91,7 @@ class AutogyroSB3VecEnv(VecEnv):
             }
             self._episode_returns[i] = 0.0
             self._episode_lengths[i] = 0
-            b.reset_env(int(i))
+            b.reset_env(int(i), None, self._hooked(int(i)))
             obs[i] = b.obs[i]
         return obs, rewards.astype(np.float32), dones, infos
 

@@ -1,0 +1,133 @@
+"""The engine-out guidance's laws against their closed forms: the attitude flare's pitch
+ramp, the coordinated turn's bank and heading rate, and the constants' validation."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from alsr_gym.dynamics import StateIdx as S
+from baselines.controller import GUIDANCE, LandingGuidance, LQRController
+
+G = 9.81
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [("flare_rate", -0.1), ("stretch_angle", -0.2), ("turn_rate", 0.0), ("turn_rate", -1.0),
+     ("speed_max", math.nan)],
+)
+def test_guidance_constants_are_checked(field: str, value: float) -> None:
+    with pytest.raises(ValueError, match="LandingGuidance"):
+        replace(GUIDANCE["ForcedLanding"], **{field: value})
+
+
+def _plan_inputs(n: int, psi: np.ndarray, v: float = 36.0, h: float = 300.0,
+                 to_go: float = 900.0) -> tuple[np.ndarray, ...]:
+    """Wings-level states at airspeed v flying heading psi (rad), and the plan's inputs."""
+    x = np.zeros((n, 13))
+    x[:, S.U] = v
+    x[:, S.ZE] = -h
+    x[:, S.PSI] = psi
+    x[:, S.OMEGA] = 100.0
+    feat = np.zeros((n, 6))
+    return x, np.full(n, to_go), np.full(n, h), feat, np.full(n, 11.0)
+
+
+def test_coordinated_turn_bank_and_rate() -> None:
+    """Homing on a mark straight ahead from headings off it: the bank settles (at 10 deg/s)
+    on 1.5 times the heading error, capped at the bank of a turn at ``turn_rate``,
+    atan(V turn_rate / g), and the heading rate reference is the coordinated turn's,
+    g tan(bank) / V."""
+    g = replace(GUIDANCE["ForcedLanding"], stretch_floor=1e4)  # no stretching: homing
+    ctrl = LQRController("ForcedLanding", "none", guidance=g)
+    errors = np.array([-0.9, -0.05, 0.0, 0.04, 0.9])  # rad, mark minus heading
+    ctrl._resize(len(errors))
+    v = 36.0
+    x, to_go, h, feat, sink = _plan_inputs(len(errors), -errors, v)
+    for _ in range(200):  # 4 s at 50 Hz: every bank reached at 10 deg/s
+        ctrl._glide_plan(x, to_go, h, feat, sink)
+    most = math.atan(v * g.turn_rate / G)
+    want = np.clip(1.5 * errors, -most, most)
+    np.testing.assert_allclose(ctrl._bank, want, atol=1e-12)
+    np.testing.assert_allclose(ctrl._psi_rate, G * np.tan(want) / v, rtol=1e-12, atol=1e-15)
+
+
+def test_bank_moves_at_ten_degrees_per_second() -> None:
+    g = replace(GUIDANCE["ForcedLanding"], stretch_floor=1e4)
+    ctrl = LQRController("ForcedLanding", "none", guidance=g)
+    ctrl._resize(1)
+    x, to_go, h, feat, sink = _plan_inputs(1, np.array([-1.0]))
+    for _ in range(25):  # 0.5 s
+        ctrl._glide_plan(x, to_go, h, feat, sink)
+    assert ctrl._bank[0] == pytest.approx(5 * math.pi / 180, rel=1e-9)
+
+
+def test_stretch_turns_away_while_too_high() -> None:
+    """From a start too high for the glide at approach speed (ratio below its reach), the
+    plan turns onto a leg ``stretch_angle`` off the start's heading, to the side it
+    started on; from a start it can just reach, it homes on the mark."""
+    g = GUIDANCE["ForcedLanding"]
+    for cross, side in ((40.0, -1.0), (-40.0, 1.0)):
+        ctrl = LQRController("ForcedLanding", "none", guidance=g)
+        ctrl._resize(2)
+        x, _, h, feat, sink = _plan_inputs(2, np.zeros(2), h=300.0)
+        to_go = np.array([600.0, 1400.0])  # ratios about 1.7 (too high) and 4.4 (short)
+        feat[:, 1] = cross
+        for _ in range(100):
+            ctrl._glide_plan(x, to_go, h, feat, sink)
+        assert np.sign(ctrl._bank[0]) == side
+        assert ctrl._stretching[0] and not ctrl._stretching[1]
+        # the far one homes on the mark: its bank follows the small bearing error
+        bearing = math.atan2(cross, 1400.0) - math.atan2(cross, 1400.0)
+        assert abs(ctrl._bank[1]) <= 1.5 * abs(bearing) + 1e-12
+
+
+def test_attitude_flare_pitch_ramp() -> None:
+    """In the attitude flare the pitch reference starts at the pitch the flare starts
+    from and rises at flare_rate until flare_pitch; the flare holds the heading."""
+    g = GUIDANCE["ForcedLanding"]
+    ctrl = LQRController("ForcedLanding", "none", guidance=g)
+    n = 1
+    ctrl._resize(n)
+    theta0 = -0.25
+    x, _, _, _, _ = _plan_inputs(n, np.zeros(n), h=g.flare_height - 1.0, to_go=50.0)
+    x[:, S.THETA] = theta0
+    z = np.zeros((n, 16))
+    z[:, 0] = 36.0
+    z[:, 13] = 11.0  # sink rate
+    feat = np.zeros((n, 6))
+    feat[:, 0] = 50.0
+    feat[:, 2] = g.flare_height - 1.0
+    ok = np.ones(n, dtype=np.bool_)
+    refs = []
+    for _ in range(150):
+        ctrl._references(x, z, feat, ok)
+        refs.append(ctrl._pitch_offset[0])
+    refs = np.array(refs)
+    dt = ctrl.dt
+    expect = np.minimum(theta0 + g.flare_rate * dt * np.arange(150), g.flare_pitch)
+    assert ctrl._flaring[0]
+    np.testing.assert_allclose(refs, expect, atol=1e-12)
+    assert refs[-1] == pytest.approx(g.flare_pitch)
+
+
+def test_recovery_attitude_error_limit_ends_the_limit_cycle(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Two still-air validation upsets that the linear gains turned into a saturated
+    roll-pitch limit cycle (out of the envelope within 2 s): recovered with the bank and
+    pitch errors saturated, lost without."""
+    from alsr_gym.evaluation import evaluate_batch
+    from baselines import controller
+
+    def run() -> list[bool]:
+        ctrl = LQRController("Recovery", "none")
+        res = evaluate_batch(ctrl, "Recovery", ("none",), 94, set_version="v1",
+                             split="validation")
+        return [res[35]["success"], res[93]["success"]]
+
+    assert run() == [True, True]
+    monkeypatch.setattr(controller, "ATTITUDE_ERROR_LIMIT", {})
+    assert run() == [False, False]
