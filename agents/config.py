@@ -171,7 +171,8 @@ _FLOAT_RANGES = (
 
 
 # v2: the v1 envs, best-model selection on 50 cases of the v1 validation split (v1 of
-# Landing and v0 of the others selected on 20 cases of the scored v0 set)
+# Landing and v0 of the others selected on 20 cases of the scored v0 set); v3 (Landing):
+# the start curriculum and twice the steps
 CONFIGS: dict[str, PPOConfig] = {
     "Stabilize": PPOConfig(
         "Stabilize", version="v2", total_timesteps=3_000_000, eval_cases=50,
@@ -182,10 +183,14 @@ CONFIGS: dict[str, PPOConfig] = {
         env_kwargs={"turbulence": "random"}
     ),
     # long horizon (gamma 0.999, lambda 0.98, 1024-step rollouts) with the graded
-    # touchdown score; gamma 0.995 learned to fly but never to land
+    # touchdown score; gamma 0.995 learned to fly but never to land. v3: 12 M steps with
+    # the start curriculum over the first 3 M (agents.curriculum). Seed 0 with it reached
+    # 10 % validation success at 11 M steps; without it, the v2 seed 0 resumed to 12 M
+    # stayed at 0 % (results/curriculum/)
     "Landing": PPOConfig(
-        "Landing", version="v2", total_timesteps=6_000_000, gamma=0.999, gae_lambda=0.98,
-        n_steps=1024, batch_size=8192, eval_cases=50, env_kwargs={"turbulence": "random"}
+        "Landing", version="v3", total_timesteps=12_000_000, gamma=0.999, gae_lambda=0.98,
+        n_steps=1024, batch_size=8192, eval_cases=50, start_curriculum=0.25,
+        env_kwargs={"turbulence": "random"}
     ),
     # the engine-out landing: Landing's long-horizon settings (a 60 s episode, one
     # touchdown score at the end)

@@ -51,6 +51,9 @@ def entry(cfg: PPOConfig) -> list[str]:
         f"  max_grad_norm: {cfg.max_grad_norm!r}",
         f"  policy_kwargs: \"dict(net_arch=[{net}], log_std_init={cfg.log_std_init!r})\"",
     ]
+    if cfg.start_curriculum > 0:
+        lines.insert(2, "  # its start curriculum (agents.curriculum) is train.py's: rl-zoo3 "
+                        "trains on the task's own starts")
     if cfg.env_kwargs:
         lines.append("  env_kwargs:")
         lines += [f"    {k}: {json.dumps(v)}" for k, v in sorted(cfg.env_kwargs.items())]

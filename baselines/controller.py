@@ -19,15 +19,16 @@ Guidance (classical, on top of the SAS, giving the references it tracks):
   reach 2.5:1 at 30 m/s to 4:1 at 58 m/s; the speed above ``approach_speed`` counts as
   height to lose) is met by stretching the path: a leg ``stretch_angle`` off the bearing
   to the mark until the glide, after the turn back, reaches the aim point; then homing on
-  the mark, wings level from ``final_height`` down. Turns are coordinated: an outer loop on the
-  heading gives the bank (1.5 x the heading error, at most the bank of a turn at
-  ``turn_rate``) and the SAS tracks that bank with the turn's yaw and pitch rates. The
-  flare is an attitude flare with its own gains: the pitch reference rises at
-  ``flare_rate`` to ``flare_pitch``, the collective by ``flare_collective`` over
-  ``flare_ramp`` s from ``cushion_height`` down, the speed, vertical speed, height and rotor speed left free (the
-  open-loop optimum of the flare from a 36 m/s glide, found by differential evolution,
-  is such a late, fast rotation, about 25 deg in the last second, with the collective
-  raised 4-5 deg on the rotor speed the rotation had built up).
+  the mark, wings level from ``final_height`` down. Turns are coordinated: an outer loop
+  on the heading gives the bank (1.5 x the heading error, at most the bank of a turn at
+  ``turn_rate``) and the SAS tracks it with the turn's yaw and pitch rates. The flare is
+  an attitude flare with its own gains: the pitch reference rises at ``flare_rate`` to
+  ``flare_pitch`` (plus ``flare_sink_gain`` times the sink above a constant
+  time-to-touchdown profile), the collective by ``flare_collective`` over ``flare_ramp``
+  s from ``cushion_height`` down, the speed, vertical speed, heading, height and rotor
+  speed left free. (The open-loop optimum of the flare from a 36 m/s glide, found by
+  :mod:`baselines.flare_search`, is such a late, fast rotation, about 25 deg in the last
+  second, with the collective raised 4-5 deg on the rotor speed the rotation built up.)
 - Recovery's bank and pitch errors are saturated (:data:`ATTITUDE_ERROR_LIMIT`).
 
 The state comes from the true state (``estimator="none"``, via ``update_info``) or from
@@ -108,6 +109,7 @@ class LandingGuidance:
     # glide's sink is arrested by rotating the aircraft, not by tracking a height
     flare_rate: float = 0.0  # rad/s
     flare_collective: float = 0.0  # rad: the attitude flare's collective rise (flare_ramp s)
+    flare_sink_gain: float = 0.0  # rad per m/s of sink above height / flare_tau_min
     cushion_height: float = 3.0  # m: ... from this height above the ground
     # ForcedLanding's path stretching (stretch_angle > 0): while the glide at
     # stretch_speed would overshoot the aim point from here (and above stretch_floor),
@@ -143,14 +145,16 @@ GUIDANCE: dict[str, LandingGuidance] = {
         flare_target=-0.6588, flare_speed=27.91, flare_pitch=0.1483, flare_ramp=0.8878,
         flare_tau_min=1.414,
     ),
-    # the best of 100 TPE trials on 30 validation cases per level (success, then the share
-    # of touchdown criteria met): it lands none of them (results/lqr/guidance_forcedlanding.*)
+    # the best of 160 TPE trials on 30 v1 validation cases per level (success, then a
+    # hundredth of how near the touchdowns came to the criteria):
+    # results/lqr/guidance_forcedlanding.json (90 / 53 % there; 85 / 52 % on 100 cases)
     "ForcedLanding": LandingGuidance(
-        approach_speed=33.75, aim_short=28, flare_time=1.434, flare_height=17.39,
-        flare_pitch=0.1232, flare_rate=0.5661, speed_rate=1.551, dive_height=76.19,
-        dive_speed=41.01, speed_max=58, stretch_angle=0.9, stretch_floor=197,
-        stretch_speed=34.88, turn_rate=0.1244, flare_collective=0.08, flare_ramp=0.3,
-        cushion_height=2,
+        approach_speed=38.93, aim_short=114.8, flare_time=1.783, flare_height=22.7,
+        flare_pitch=0.04161, flare_rate=0.6991, speed_rate=2.177, dive_height=82.01,
+        dive_speed=40.13, speed_max=41.34, stretch_angle=0.929, stretch_floor=166.8,
+        stretch_speed=36.57, turn_rate=0.1726, final_height=21.3,
+        flare_collective=0.03996, flare_ramp=0.1444, cushion_height=4.393,
+        flare_sink_gain=0.1117, flare_tau_min=1.359,
     ),
 }
 
@@ -656,9 +660,14 @@ class LQRController:
         fl = self._flaring
         ramp = np.clip(self._flare_t / g.flare_ramp, 0.0, 1.0) if g.flare_ramp > 0 else 1.0
         if g.flare_rate > 0:
-            # the attitude flare: the pitch reference itself (predict sets it absolute)
+            # the attitude flare: the pitch reference itself (predict sets it absolute),
+            # plus flare_sink_gain times the sink above a constant time-to-touchdown
+            # profile (height / flare_tau_min), within the tail and nose limits
             theta = np.minimum(self._flare_theta + g.flare_rate * self._flare_t,
                                np.maximum(g.flare_pitch, self._flare_theta))
+            if g.flare_sink_gain > 0:
+                excess = sink - np.maximum(h_agl, 0.0) / g.flare_tau_min
+                theta = np.clip(theta + g.flare_sink_gain * excess, -10 * _DEG, 20 * _DEG)
             self._pitch_offset = np.where(fl, theta, 0.0)
         else:
             self._pitch_offset = np.where(fl, ramp * g.flare_pitch, 0.0)
@@ -825,11 +834,12 @@ class LQRController:
         # slower than the slowest trim: a speed offset
         z_ref[:, 0] += np.minimum(v_ref - v_min, 0.0)
         if self.task in GUIDANCE and self.guidance.flare_rate > 0:
-            # the attitude flare: its pitch reference; the speed, vertical speed and
-            # height free (their errors zero), at the trim of the airspeed flown
+            # the attitude flare: its pitch reference; the speed, vertical speed, heading,
+            # height and rotor speed free (their errors zero), at the trim of the airspeed
+            # flown
             fl = self._flaring
             z_ref[:, 7] = np.where(fl, self._pitch_offset, z_ref[:, 7])
-            for col in (0, 2, 9, 11):
+            for col in (0, 2, 8, 9, 11):  # and the heading: wings level, not on course
                 z_ref[:, col] = np.where(fl, zs[:, col], z_ref[:, col])
             # the cushion: below cushion_height the collective rises by flare_collective
             # over flare_ramp s, spending the rotor's energy (its speed left free) on thrust
@@ -864,4 +874,5 @@ class LQRController:
         return (action[0] if single else action), state
 
 
-__all__ = ["ATTITUDE_ERROR_LIMIT", "GUIDANCE", "NZ", "LQRController", "LandingGuidance", "StateEstimator", "ekf_update"]
+__all__ = ["ATTITUDE_ERROR_LIMIT", "GUIDANCE", "NZ", "LQRController", "LandingGuidance",
+           "StateEstimator", "ekf_update"]

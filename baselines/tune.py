@@ -59,7 +59,8 @@ SPACES: dict[str, dict[str, tuple[float, float]]] = {
         "stretch_floor": (50.0, 250.0), "stretch_speed": (30.0, 42.0),
         "turn_rate": (0.05, 0.2), "final_height": (10.0, 80.0),
         "flare_collective": (0.0, 8 * _DEG), "flare_ramp": (0.05, 1.0),
-        "cushion_height": (0.8, 5.0),
+        "cushion_height": (0.8, 5.0), "flare_sink_gain": (0.0, 0.12),
+        "flare_tau_min": (0.5, 3.0),
     },
 }
 

@@ -53,9 +53,10 @@ class AutogyroSB3VecEnv(VecEnv):
             else [self._seed + i for i in range(self.num_envs)]
         )
         for i in range(self.num_envs):
-            if self.reset_hook is not None and seeds[i] is not None:
+            seed = seeds[i]
+            if self.reset_hook is not None and seed is not None:
                 # seed env i's generator first: the hook draws its start from it
-                self.batch.rngs[i] = np.random.default_rng(int(seeds[i]))
+                self.batch.rngs[i] = np.random.default_rng(int(seed))
                 self.batch.reset_env(i, None, self._options[i] or self._hooked(i))
             else:
                 self.batch.reset_env(i, seeds[i], self._options[i] or None)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from alsr_gym.dynamics import StateIdx as S
-from baselines.controller import GUIDANCE, LandingGuidance, LQRController
+from baselines.controller import GUIDANCE, LQRController
 
 G = 9.81
 
@@ -88,8 +88,9 @@ def test_stretch_turns_away_while_too_high() -> None:
 
 def test_attitude_flare_pitch_ramp() -> None:
     """In the attitude flare the pitch reference starts at the pitch the flare starts
-    from and rises at flare_rate until flare_pitch; the flare holds the heading."""
-    g = GUIDANCE["ForcedLanding"]
+    from and rises at flare_rate until flare_pitch, plus flare_sink_gain times the sink
+    above the constant time-to-touchdown profile."""
+    g = replace(GUIDANCE["ForcedLanding"], flare_sink_gain=0.04, flare_tau_min=1.0)
     ctrl = LQRController("ForcedLanding", "none", guidance=g)
     n = 1
     ctrl._resize(n)
@@ -109,13 +110,18 @@ def test_attitude_flare_pitch_ramp() -> None:
         refs.append(ctrl._pitch_offset[0])
     refs = np.array(refs)
     dt = ctrl.dt
-    expect = np.minimum(theta0 + g.flare_rate * dt * np.arange(150), g.flare_pitch)
+    ramp = np.minimum(theta0 + g.flare_rate * dt * np.arange(150), g.flare_pitch)
+    # plus the sink term: 11 m/s against the profile's height / tau, within -10..20 deg
+    excess = 11.0 - (g.flare_height - 1.0) / g.flare_tau_min
+    d = math.pi / 180
+    expect = np.clip(ramp + g.flare_sink_gain * excess, -10 * d, 20 * d)
     assert ctrl._flaring[0]
     np.testing.assert_allclose(refs, expect, atol=1e-12)
-    assert refs[-1] == pytest.approx(g.flare_pitch)
 
 
-def test_recovery_attitude_error_limit_ends_the_limit_cycle(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_recovery_attitude_error_limit_ends_the_limit_cycle(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     """Two still-air validation upsets that the linear gains turned into a saturated
     roll-pitch limit cycle (out of the envelope within 2 s): recovered with the bank and
     pitch errors saturated, lost without."""
@@ -131,3 +137,26 @@ def test_recovery_attitude_error_limit_ends_the_limit_cycle(monkeypatch: pytest.
     assert run() == [True, True]
     monkeypatch.setattr(controller, "ATTITUDE_ERROR_LIMIT", {})
     assert run() == [False, False]
+
+
+def test_flare_search_cost_is_zero_only_inside_the_criteria() -> None:
+    """The open-loop search's cost: zero for a touchdown inside every criterion (with its
+    margin), positive past any one of them, and 20 without a ground contact."""
+    from alsr_gym.envs.layout import Reason
+    from baselines.flare_search import cost
+
+    d = math.pi / 180
+    td = float(Reason.TOUCHDOWN)
+    rows = np.array([
+        [2.0, 28.0, 10 * d, 2 * d, td, 4.0],  # inside: 0
+        [2.6, 28.0, 10 * d, 2 * d, td, 4.0],  # sink
+        [2.0, 31.0, 10 * d, 2 * d, td, 4.0],  # ground speed
+        [2.0, 28.0, 26 * d, 2 * d, td, 4.0],  # tail
+        [2.0, 28.0, -12 * d, 2 * d, td, 4.0],  # nose down
+        [2.0, 28.0, 10 * d, 11 * d, td, 4.0],  # bank
+        [math.nan, math.nan, 0.0, 0.0, float(Reason.ENVELOPE_EXIT), 2.0],  # no contact
+    ])
+    c = cost(rows)
+    assert c[0] == 0.0
+    assert np.all(c[1:6] > 0.0)
+    assert c[6] == 20.0
