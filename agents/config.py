@@ -171,16 +171,28 @@ _FLOAT_RANGES = (
 
 
 # v2: the v1 envs, best-model selection on 50 cases of the v1 validation split (v1 of
-# Landing and v0 of the others selected on 20 cases of the scored v0 set); v3 (Landing):
-# the start curriculum and twice the steps
+# Landing and v0 of the others selected on 20 cases of the scored v0 set); v3: Stabilize
+# and Recovery with the tuned hyperparameters, Landing with the start curriculum and twice
+# the steps
+# the best trial of the Optuna studies of Stabilize and Recovery (results/tune/*/: 8 TPE
+# trials each, 400 k and 2 M steps; the seeded sampler proposed the same point first in
+# both and it won both, 0.97 and 0.65 validation success)
+TUNED: dict[str, Any] = {
+    "n_epochs": 15, "learning_rate": 0.0001860388856574011, "gamma": 0.995,
+    "gae_lambda": 0.9587797492918859, "clip_range": 0.1506583205079564,
+    "ent_coef": 7.332348382056165e-05, "log_std_init": -2.388936019995993,
+    "net_arch": (256, 256),
+}
+
 CONFIGS: dict[str, PPOConfig] = {
+    # v3: the tuned hyperparameters (TUNED)
     "Stabilize": PPOConfig(
-        "Stabilize", version="v2", total_timesteps=3_000_000, eval_cases=50,
-        env_kwargs={"turbulence": "random"}
+        "Stabilize", version="v3", total_timesteps=3_000_000, eval_cases=50,
+        env_kwargs={"turbulence": "random"}, **TUNED
     ),
     "Recovery": PPOConfig(
-        "Recovery", version="v2", total_timesteps=4_000_000, eval_cases=50,
-        env_kwargs={"turbulence": "random"}
+        "Recovery", version="v3", total_timesteps=4_000_000, eval_cases=50,
+        env_kwargs={"turbulence": "random"}, **TUNED
     ),
     # long horizon (gamma 0.999, lambda 0.98, 1024-step rollouts) with the graded
     # touchdown score; gamma 0.995 learned to fly but never to land. v3: 12 M steps with
@@ -208,8 +220,21 @@ CONFIGS: dict[str, PPOConfig] = {
 RESIDUAL_TIMESTEPS = 1_000_000
 
 
+# the residual agents keep the v2 configs' hyperparameters (the shipped ones were trained
+# with them; v3's tuning, curriculum and longer budget are plain PPO's)
+RESIDUAL_BASE: dict[str, PPOConfig] = {
+    "Stabilize": PPOConfig("Stabilize", version="v2", eval_cases=50,
+                           env_kwargs={"turbulence": "random"}),
+    "Recovery": PPOConfig("Recovery", version="v2", eval_cases=50,
+                          env_kwargs={"turbulence": "random"}),
+    "Landing": PPOConfig("Landing", version="v2", gamma=0.999, gae_lambda=0.98, n_steps=1024,
+                         batch_size=8192, eval_cases=50, env_kwargs={"turbulence": "random"}),
+    "ForcedLanding": CONFIGS["ForcedLanding"],
+}
+
+
 def residual_config(task: str) -> PPOConfig:
-    """The residual agent's config of a task: the task's, on the LQR, for
-    :data:`RESIDUAL_TIMESTEPS`."""
-    return dataclasses.replace(CONFIGS[task], residual=True,
+    """The residual agent's config of a task: the task's v2 config (:data:`RESIDUAL_BASE`),
+    on the LQR, for :data:`RESIDUAL_TIMESTEPS`."""
+    return dataclasses.replace(RESIDUAL_BASE[task], residual=True,
                                total_timesteps=RESIDUAL_TIMESTEPS)

@@ -21,11 +21,12 @@ ALSR/ForcedLanding-v1:
     turbulence: "random"
 
 ALSR/Landing-v1:
-  # PPOConfig Landing v2
+  # PPOConfig Landing v3
+  # its start curriculum (agents.curriculum) is train.py's: rl-zoo3 trains on the task's own starts
   policy: 'MlpPolicy'
   normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.999}"
   n_envs: 64
-  n_timesteps: !!float 6e+06
+  n_timesteps: !!float 1.2e+07
   n_steps: 1024
   batch_size: 8192
   n_epochs: 10
@@ -41,22 +42,22 @@ ALSR/Landing-v1:
     turbulence: "random"
 
 ALSR/Recovery-v1:
-  # PPOConfig Recovery v2
+  # PPOConfig Recovery v2-tuned
   policy: 'MlpPolicy'
-  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.99}"
+  normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.995}"
   n_envs: 64
   n_timesteps: !!float 4e+06
   n_steps: 256
   batch_size: 4096
-  n_epochs: 10
-  learning_rate: !!float 0.0003
-  gamma: 0.99
-  gae_lambda: 0.95
-  clip_range: 0.2
-  ent_coef: 0.0
+  n_epochs: 15
+  learning_rate: !!float 0.0001860388856574011
+  gamma: 0.995
+  gae_lambda: 0.9587797492918859
+  clip_range: 0.1506583205079564
+  ent_coef: 7.332348382056165e-05
   vf_coef: 0.5
   max_grad_norm: 0.5
-  policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-2.0)"
+  policy_kwargs: "dict(net_arch=[256, 256], log_std_init=-2.388936019995993)"
   env_kwargs:
     turbulence: "random"
 
