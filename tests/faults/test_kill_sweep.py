@@ -150,9 +150,11 @@ def test_two_ctrl_c_still_leave_a_model(tmp_path: Path, gap: float) -> None:
     # a large network makes the final save long enough (~0.1 s) for the second Ctrl-C
     proc = _spawn(_train_cmd(out, 10**7, "--set=net_arch=[1024,1024]"))
     t_end = time.monotonic() + 120
-    while not (out / "learning_curve.csv").exists() and time.monotonic() < t_end:
+    # training under way: its first periodic checkpoint (not a fixed delay, which a busy
+    # machine can outlast before the first step)
+    while not (out / "checkpoints").exists() and time.monotonic() < t_end:
         time.sleep(0.05)
-    time.sleep(0.5)  # training under way
+    assert (out / "checkpoints").exists(), "no periodic checkpoint within 120 s"
     proc.send_signal(signal.SIGINT)
     time.sleep(gap)
     proc.send_signal(signal.SIGINT)
