@@ -180,6 +180,11 @@ _WRAP = (6, 8)  # heading and bank: innovations wrapped to [-pi, pi)
 _FD_STEP = 1e-6  # relative step of the Jacobians' central differences (as linearize)
 
 
+def _wrap(a: np.ndarray) -> np.ndarray:
+    """Angles wrapped to [-pi, pi)."""
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
 def ned_velocity_batch(x: np.ndarray) -> np.ndarray:
     """NED velocity (n, 3) of states (n, 13): the body velocity turned by the attitude."""
     u, v, w = x[:, S.U], x[:, S.V], x[:, S.W]
@@ -316,7 +321,7 @@ class StateEstimator:
         hx = self.measure(x, u)
         zz = z.copy()
         for k in _WRAP:
-            zz[:, k] = hx[:, k] + (zz[:, k] - hx[:, k] + math.pi) % (2 * math.pi) - math.pi
+            zz[:, k] = hx[:, k] + _wrap(zz[:, k] - hx[:, k])
         # what the task does not measure, or a radar without a return: no information
         use_radar = radar_ok & self.radar
         zz[~use_radar, 15] = hx[~use_radar, 15] = 0.0
@@ -740,7 +745,7 @@ class LQRController:
                               self._glide_ratio)
             # the turn back to the mark takes |heading error| / turn_rate, at the sink of
             # the glide: end the stretch when the glide reaches from where that turn ends
-            back = np.abs((bearing - x[:, S.PSI] + math.pi) % (2 * math.pi) - math.pi)
+            back = np.abs(_wrap(bearing - x[:, S.PSI]))
             # (half of it lost: the turn still closes on the mark); once ended, a stretch
             # restarts only on the bearing and clearly short of the reach
             h_turn = h_energy - g.flare_height - 0.5 * sink * back / g.turn_rate
@@ -754,7 +759,7 @@ class LQRController:
             # heading error, at most the bank of a turn at turn_rate, moving 10 deg/s at
             # most; wings level in the flare, its heading held from its start
             psi = x[:, S.PSI]
-            err = (want - psi + math.pi) % (2 * math.pi) - math.pi
+            err = _wrap(want - psi)
             most = np.arctan(v * g.turn_rate / 9.81)
             # wings level from final_height down (no turn near the ground)
             level = self._flaring | (h < g.final_height)
@@ -854,7 +859,7 @@ class LQRController:
         elif self.task in GUIDANCE:
             z_ref[:, 7] += self._pitch_offset  # nose up in the flare
         dz = zs - z_ref
-        dz[:, 8] = (dz[:, 8] + math.pi) % (2 * math.pi) - math.pi
+        dz[:, 8] = _wrap(dz[:, 8])
         limits = ATTITUDE_ERROR_LIMIT.get(self.task)
         if limits is not None:
             # the bank and pitch errors the SAS acts on are saturated (see the constant)
