@@ -170,10 +170,6 @@ _FLOAT_RANGES = (
 )
 
 
-# v2: the v1 envs, best-model selection on 50 cases of the v1 validation split (v1 of
-# Landing and v0 of the others selected on 20 cases of the scored v0 set); v3: Stabilize
-# and Recovery with the tuned hyperparameters, Landing with the start curriculum and twice
-# the steps
 # the best trial of the Optuna studies of Stabilize and Recovery (results/tune/*/: 8 TPE
 # trials each, 400 k and 2 M steps; the seeded sampler proposed the same point first in
 # both and it won both, 0.97 and 0.65 validation success)
@@ -184,6 +180,10 @@ TUNED: dict[str, Any] = {
     "net_arch": (256, 256),
 }
 
+# v2: the v1 envs, best-model selection on 50 cases of the v1 validation split (v1 of
+# Landing and v0 of the others selected on 20 cases of the scored v0 set); v3: Stabilize
+# and Recovery with the tuned hyperparameters, Landing with the start curriculum and twice
+# the steps
 CONFIGS: dict[str, PPOConfig] = {
     # v3: the tuned hyperparameters (TUNED)
     "Stabilize": PPOConfig(

@@ -5,8 +5,9 @@
 Each trial flies the LQR + EKF with one :class:`~baselines.controller.LandingGuidance`
 over ``--cases`` cases of the v1 validation split at light and moderate turbulence (one
 batch: :func:`alsr_gym.evaluation.evaluate_batch`) and scores the mean success rate plus
-a hundredth of the share of touchdown criteria met (sink rate, ground speed, distance:
-partial credit that guides the search while nothing succeeds). The test split is never flown. Writes
+a hundredth of a partial credit that guides the search while nothing succeeds: the share
+of touchdown criteria met (sink rate, ground speed, distance), graded by how near each
+came on ForcedLanding (:func:`graded_credit`). The test split is never flown. Writes
 ``guidance_<task>.json`` (the best constants, the study's budget, seed and wall clock,
 the command) and ``guidance_<task>.md`` (the ten best trials); the constants shipped in
 :data:`baselines.controller.GUIDANCE` are that file's. Needs the ``tune`` extra (optuna).
