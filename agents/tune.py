@@ -8,8 +8,10 @@ entropy coefficient, initial log std, network width) around the task's shipped c
 (:data:`agents.config.CONFIGS`), trains it for ``--steps`` environment steps in
 ``--chunks`` legs (:func:`agents.ppo.train`, resumed between legs) and after each leg
 scores the policy on ``--cases`` cases of the v1 validation split at light and moderate
-turbulence (batched; the test split is never flown). The score is reported to Optuna's
-median pruner, which stops trials below the median of the earlier ones at the same leg.
+turbulence (batched; the test split is never flown): the mean success, plus on the landing
+tasks a hundredth of the touchdowns' partial credit (:func:`validation_score`). The score
+is reported to Optuna's median pruner, which stops trials below the median of the earlier
+ones at the same leg.
 TPE sampler, seeded. With ``--workers`` > 1 or ``--address``, trials run in parallel as
 Ray tasks (an embedded instance, or a cluster) sharing one Optuna study in the driver.
 
@@ -54,15 +56,29 @@ def sample(trial: Any, base: PPOConfig) -> dict[str, Any]:
     }
 
 
+# the landing tasks' scores add a hundredth of a partial credit for the touchdown criteria
+# met (baselines.tune's, as for the guidance), which tells trials apart while few land
+GRADED = ("Landing", "ForcedLanding")
+
+
 def validation_score(run: Path, task: str, cases: int) -> float:
-    """Mean success of a run's latest model over :data:`LEVELS` (validation split)."""
+    """Mean success of a run's latest model over :data:`LEVELS` (validation split); on
+    the :data:`GRADED` tasks plus a hundredth of the touchdowns' partial credit
+    (:func:`baselines.tune.partial_credit` on Landing, :func:`baselines.tune.graded_credit`
+    on ForcedLanding)."""
     from alsr_gym.evaluation import evaluate_batch
 
     from .ppo import PPOPolicy
 
     pol = PPOPolicy.load(run)
     res = evaluate_batch(pol, task, LEVELS, cases, set_version="v1", split="validation")
-    return float(np.mean([r["success"] for r in res]))
+    success = float(np.mean([r["success"] for r in res]))
+    if task not in GRADED:
+        return success
+    from baselines.tune import graded_credit, partial_credit
+
+    credit = graded_credit(res) if task == "ForcedLanding" else partial_credit(task, res)
+    return success + 0.01 * credit
 
 
 def run_trial(config: PPOConfig, seed: int, folder: str, steps: int, chunks: int,
@@ -216,7 +232,9 @@ def main(argv: list[str] | None = None) -> int:
         "task": args.task,
         "budget": {"trials": args.trials, "steps_per_trial": args.steps, "legs": args.chunks,
                    "validation_cases_per_level": args.cases, "levels": list(LEVELS),
-                   "sampler": "TPE", "pruner": "median", "seed": args.seed},
+                   "sampler": "TPE", "pruner": "median", "seed": args.seed,
+                   "objective": ("mean success + 0.01 x touchdown partial credit"
+                                 if args.task in GRADED else "mean success")},
         "best": {"trial": best.number, "validation_success": best.value,
                  "params": best.params},
         "trials": [{"number": t.number, "state": t.state.name, "params": t.params,

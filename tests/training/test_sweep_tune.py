@@ -83,3 +83,30 @@ def test_tune_study_writes_its_budget_and_best(tmp_path: Path) -> None:
     assert study["command"].startswith("python -m agents.tune")
     best = json.loads((tmp_path / "stabilize" / "best_config.json").read_text())
     assert best["task"] == "Stabilize" and best["version"].endswith("-tuned")
+
+
+def test_tune_scores_landing_touchdowns_with_partial_credit(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """A study's score is the mean success, plus on the landing tasks a hundredth of the
+    share of touchdown criteria met: one landing and one touchdown meeting two of the three
+    criteria (sink, ground speed, distance) score 0.5 + 0.01 (1 + 2/3) / 2 on Landing and
+    0.5 on Recovery."""
+    import math
+
+    from agents import ppo, tune
+    from alsr_gym import evaluation
+
+    episodes = [
+        {"success": True, "touchdown_sink_rate": 1.0, "touchdown_ground_speed": 20.0,
+         "distance_from_mark": 10.0},
+        {"success": False, "touchdown_sink_rate": 4.0, "touchdown_ground_speed": 20.0,
+         "distance_from_mark": 10.0},
+    ]
+    monkeypatch.setattr(ppo.PPOPolicy, "load", staticmethod(lambda run: object()))
+    monkeypatch.setattr(evaluation, "evaluate_batch", lambda *a, **k: episodes)
+    assert tune.validation_score(Path("unused"), "Landing", 1) == pytest.approx(
+        0.5 + 0.01 * (1 + 2 / 3) / 2, abs=1e-12)
+    assert tune.validation_score(Path("unused"), "Recovery", 1) == 0.5
+    no_contact = [{"success": False, "touchdown_sink_rate": math.nan}]
+    monkeypatch.setattr(evaluation, "evaluate_batch", lambda *a, **k: no_contact)
+    assert tune.validation_score(Path("unused"), "Landing", 1) == 0.0
