@@ -131,7 +131,7 @@ def study(task: str, trials: int, steps: int, chunks: int, cases: int, seed: int
         done = finished[0]
         elapsed = time.perf_counter() - t0
         print(f"tune {task}: trial {trial.number} {state} after {len(scores)} legs, "
-              f"validation {scores[-1] if scores else math.nan:.2f} ({done}/{trials} done, "
+              f"validation {scores[-1] if scores else math.nan:.3f} ({done}/{trials} done, "
               f"{elapsed / 60:.1f} min, about {elapsed / max(done, 1) * (trials - done) / 60:.1f}"
               " min left)", flush=True)
 
@@ -247,7 +247,7 @@ def main(argv: list[str] | None = None) -> int:
     if not args.keep_trials:
         for t in st.trials:
             shutil.rmtree(out / f"trial_{t.number}", ignore_errors=True)
-    print(f"best trial {best.number}: validation {best.value:.2f} with {best.params}")
+    print(f"best trial {best.number}: validation {best.value:.3f} with {best.params}")
     return 0
 
 
