@@ -57,16 +57,15 @@ def sample(trial: Any, base: PPOConfig) -> dict[str, Any]:
 
 
 # the landing tasks' scores add a hundredth of a partial credit for the touchdown criteria
-# met (baselines.tune's, as for the guidance), which tells trials apart while few land
+# met (as the guidance's studies), which tells trials apart while few land
 GRADED = ("Landing", "ForcedLanding")
 
 
 def validation_score(run: Path, task: str, cases: int) -> float:
     """Mean success of a run's latest model over :data:`LEVELS` (validation split); on
     the :data:`GRADED` tasks plus a hundredth of the touchdowns' partial credit
-    (:func:`baselines.tune.partial_credit` on Landing, :func:`baselines.tune.graded_credit`
-    on ForcedLanding)."""
-    from alsr_gym.evaluation import evaluate_batch
+    (:func:`alsr_gym.evaluation.touchdown_credit`)."""
+    from alsr_gym.evaluation import evaluate_batch, touchdown_credit
 
     from .ppo import PPOPolicy
 
@@ -75,10 +74,7 @@ def validation_score(run: Path, task: str, cases: int) -> float:
     success = float(np.mean([r["success"] for r in res]))
     if task not in GRADED:
         return success
-    from baselines.tune import graded_credit, partial_credit
-
-    credit = graded_credit(res) if task == "ForcedLanding" else partial_credit(task, res)
-    return success + 0.01 * credit
+    return success + 0.01 * touchdown_credit(task, res)
 
 
 def run_trial(config: PPOConfig, seed: int, folder: str, steps: int, chunks: int,

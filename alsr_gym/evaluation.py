@@ -233,6 +233,52 @@ def evaluate_batch(
     return [m for m in out if m is not None]
 
 
+def partial_credit(task: str, res: list[dict[str, Any]]) -> float:
+    """Mean share, over episodes, of the touchdown criteria met (0 without a touchdown)."""
+    from .envs.tasks import forced_landing, landing
+
+    far = forced_landing.MAX_DISTANCE if task == "ForcedLanding" else landing.MAX_DISTANCE
+    met = []
+    for r in res:
+        sink, dist = r.get("touchdown_sink_rate", math.nan), r.get("distance_from_mark", math.nan)
+        speed = r.get("touchdown_ground_speed", math.nan)
+        if not math.isfinite(sink):
+            met.append(0.0)
+            continue
+        met.append((float(sink <= landing.MAX_SINK) + float(speed <= landing.MAX_GROUND_SPEED)
+                    + float(dist <= far)) / 3.0)
+    return float(np.mean(met))
+
+
+def graded_credit(res: list[dict[str, Any]]) -> float:
+    """Mean, over episodes, of how near each touchdown came to the power-off landing's
+    criteria: the mean of min(1, limit / value) over sink rate, ground speed and distance
+    from the mark (0 without a ground contact). A graded variant of :func:`partial_credit`
+    that tells a 4 m/s sink from a 15 m/s one."""
+    from .envs.tasks import forced_landing, landing
+
+    limits = {"touchdown_sink_rate": landing.MAX_SINK,
+              "touchdown_ground_speed": landing.MAX_GROUND_SPEED,
+              "distance_from_mark": forced_landing.MAX_DISTANCE}
+    out = []
+    for r in res:
+        vals = [r.get(k, math.nan) for k in limits]
+        if not all(math.isfinite(v) for v in vals):
+            out.append(0.0)
+            continue
+        out.append(float(np.mean([min(1.0, lim / max(v, 1e-9))
+                                  for v, lim in zip(vals, limits.values(), strict=True)])))
+    return float(np.mean(out))
+
+
+def touchdown_credit(task: str, res: list[dict[str, Any]]) -> float:
+    """The partial credit of a landing task's episodes, in [0, 1]: :func:`graded_credit`
+    on ForcedLanding, :func:`partial_credit` on Landing. The Optuna studies of the
+    guidance (``baselines.tune``) and of PPO (``agents.tune``) add a hundredth of it to
+    the success rate, which ranks their trials while few land."""
+    return graded_credit(res) if task == "ForcedLanding" else partial_credit(task, res)
+
+
 def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
     """Wilson score interval of a success rate."""
     if n == 0:
@@ -534,7 +580,9 @@ __all__ = [
     "evaluate",
     "evaluate_batch",
     "evaluation_set",
+    "graded_credit",
     "iqm",
+    "partial_credit",
     "plot_success",
     "run_episode",
     "run_set",
@@ -543,6 +591,7 @@ __all__ = [
     "summarize",
     "task_metric",
     "timed",
+    "touchdown_credit",
     "wilson",
     "write_tables",
 ]

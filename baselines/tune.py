@@ -7,10 +7,11 @@ over ``--cases`` cases of the v1 validation split at light and moderate turbulen
 batch: :func:`alsr_gym.evaluation.evaluate_batch`) and scores the mean success rate plus
 a hundredth of a partial credit that guides the search while nothing succeeds: the share
 of touchdown criteria met (sink rate, ground speed, distance), graded by how near each
-came on ForcedLanding (:func:`graded_credit`). The test split is never flown. Writes
-``guidance_<task>.json`` (the best constants, the study's budget, seed and wall clock,
-the command) and ``guidance_<task>.md`` (the ten best trials); the constants shipped in
-:data:`baselines.controller.GUIDANCE` are that file's. Needs the ``tune`` extra (optuna).
+came on ForcedLanding (:func:`alsr_gym.evaluation.touchdown_credit`). The test split is
+never flown. Writes ``guidance_<task>.json`` (the best constants, the study's budget,
+seed and wall clock, the command) and ``guidance_<task>.md`` (the ten best trials); the
+constants shipped in :data:`baselines.controller.GUIDANCE` are that file's. Needs the
+``tune`` extra (optuna).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from alsr_gym.evaluation import evaluate_batch
+from alsr_gym.evaluation import evaluate_batch, touchdown_credit
 
 from .controller import GUIDANCE, LandingGuidance, LQRController
 
@@ -74,47 +75,8 @@ def score(task: str, guidance: LandingGuidance, cases: int, estimator: str = "ek
     per = {lv: float(np.mean([r["success"] for r in res[k * cases:(k + 1) * cases]]))
            for k, lv in enumerate(LEVELS)}
     # partial credit, below one success: the share of the touchdown criteria met (sink
-    # rate, ground speed, distance from the mark) over the episodes
-    credit = graded_credit(res) if task == "ForcedLanding" else partial_credit(task, res)
-    return float(np.mean(list(per.values()))) + 0.01 * credit, per
-
-
-def partial_credit(task: str, res: list[dict[str, Any]]) -> float:
-    """Mean share, over episodes, of the touchdown criteria met (0 without a touchdown)."""
-    from alsr_gym.envs.tasks import forced_landing, landing
-
-    far = forced_landing.MAX_DISTANCE if task == "ForcedLanding" else landing.MAX_DISTANCE
-    met = []
-    for r in res:
-        sink, dist = r.get("touchdown_sink_rate", math.nan), r.get("distance_from_mark", math.nan)
-        speed = r.get("touchdown_ground_speed", math.nan)
-        if not math.isfinite(sink):
-            met.append(0.0)
-            continue
-        met.append((float(sink <= landing.MAX_SINK) + float(speed <= landing.MAX_GROUND_SPEED)
-                    + float(dist <= far)) / 3.0)
-    return float(np.mean(met))
-
-
-def graded_credit(res: list[dict[str, Any]]) -> float:
-    """Mean, over episodes, of how near each touchdown came to the power-off landing's
-    criteria: the mean of min(1, limit / value) over sink rate, ground speed and distance
-    from the mark (0 without a ground contact). A graded variant of :func:`partial_credit`
-    that tells a 4 m/s sink from a 15 m/s one."""
-    from alsr_gym.envs.tasks import forced_landing, landing
-
-    limits = {"touchdown_sink_rate": landing.MAX_SINK,
-              "touchdown_ground_speed": landing.MAX_GROUND_SPEED,
-              "distance_from_mark": forced_landing.MAX_DISTANCE}
-    out = []
-    for r in res:
-        vals = [r.get(k, math.nan) for k in limits]
-        if not all(math.isfinite(v) for v in vals):
-            out.append(0.0)
-            continue
-        out.append(float(np.mean([min(1.0, lim / max(v, 1e-9))
-                                  for v, lim in zip(vals, limits.values(), strict=True)])))
-    return float(np.mean(out))
+    # rate, ground speed, distance from the mark) over the episodes, graded on ForcedLanding
+    return float(np.mean(list(per.values()))) + 0.01 * touchdown_credit(task, res), per
 
 
 def study(task: str, trials: int, cases: int, seed: int, estimator: str) -> Any:
