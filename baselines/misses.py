@@ -56,7 +56,7 @@ def classify(x: np.ndarray, to_go: np.ndarray, cross: np.ndarray, flaring: np.nd
     h = -x[:, S.ZE]
     psi = x[:, S.PSI]
     k_flare = int(np.argmax(flaring)) if flaring.any() else len(x) - 1
-    if reason in CRASHES and abs(x[k_flare, S.PHI]) > BANKED_FLARE:
+    if reason in CRASHES and flaring.any() and abs(x[k_flare, S.PHI]) > BANKED_FLARE:
         return "flare departure"
     below = np.flatnonzero(h < OFF_LINE_HEIGHT)
     if len(below):

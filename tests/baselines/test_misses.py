@@ -47,3 +47,6 @@ def test_a_crash_after_a_banked_flare_is_a_departure() -> None:
     assert classify(*banked, "hard landing") == "flare departure"
     level = _straight(0.0, 0.0, bank_at_flare=5 * _DEG)
     assert classify(*level, "left the flight envelope") == "left the flight envelope"
+    x, to_go, cross, flaring = banked
+    flaring[:] = False  # no flare at all: the crash is not the flare's
+    assert classify(x, to_go, cross, flaring, "hard landing") == "hard landing"
