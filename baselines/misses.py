@@ -37,7 +37,7 @@ import numpy as np
 from alsr_gym.dynamics import StateIdx as S
 from alsr_gym.evaluation import evaluate_batch
 
-from .controller import LQRController
+from .controller import LQRController, _wrap
 
 _DEG = math.pi / 180.0
 LEVELS = ("light", "moderate")
@@ -61,8 +61,7 @@ def classify(x: np.ndarray, to_go: np.ndarray, cross: np.ndarray, flaring: np.nd
     below = np.flatnonzero(h < OFF_LINE_HEIGHT)
     if len(below):
         k = int(below[0])
-        off = math.atan2(cross[k], to_go[k]) - psi[k]
-        if abs((off + math.pi) % (2 * math.pi) - math.pi) > OFF_LINE_ANGLE:
+        if abs(_wrap(math.atan2(cross[k], to_go[k]) - psi[k])) > OFF_LINE_ANGLE:
             return "off line"
     if reason != "touchdown":
         return reason
@@ -82,6 +81,8 @@ class _Recorder:
         self.marks: list[np.ndarray] = []
         self.flaring: list[np.ndarray] = []
         self._x: np.ndarray | None = None
+        names = ctrl.observation.feature_names
+        self._mark = [names.index("distance to go (north)"), names.index("cross-track error")]
 
     def update_info(self, info: dict[str, Any]) -> None:
         self.ctrl.update_info(info)
@@ -91,10 +92,8 @@ class _Recorder:
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
         out = self.ctrl.predict(obs, state, episode_start, deterministic)
         _, _, feat = self.ctrl.observation.decode(np.atleast_2d(obs))
-        names = self.ctrl.observation.feature_names
         self.states.append(self._x if self._x is not None else np.zeros((len(feat), 13)))
-        self.marks.append(np.stack([feat[:, names.index("distance to go (north)")],
-                                    feat[:, names.index("cross-track error")]], axis=1))
+        self.marks.append(feat[:, self._mark])
         self.flaring.append(self.ctrl._flaring.copy())
         return out
 
