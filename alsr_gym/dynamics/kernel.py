@@ -607,6 +607,31 @@ def derivatives_batch_parallel(
 
 
 @nb.njit(cache=True, error_model="numpy")
+def xdot_batch(
+    x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, tab: np.ndarray,
+    xdot: np.ndarray,
+) -> None:
+    """Serial batch of the state derivatives alone: :func:`derivatives_batch` without the
+    diagnostics (whose validity scan of the disc costs about seven times the rest)."""
+    unused = np.empty(N_DIAG)
+    for i in range(x.shape[0]):
+        evaluate_core(x[i], u[i], wind[i], pv, tab, xdot[i], unused, False,
+                      control_trig(u[i], pv))
+
+
+@nb.njit(cache=True, parallel=True, error_model="numpy")
+def xdot_batch_parallel(
+    x: np.ndarray, u: np.ndarray, wind: np.ndarray, pv: np.ndarray, tab: np.ndarray,
+    xdot: np.ndarray,
+) -> None:
+    """Threaded :func:`xdot_batch`."""
+    unused = np.empty(N_DIAG)  # never written: the diagnostics are off
+    for i in nb.prange(x.shape[0]):
+        evaluate_core(x[i], u[i], wind[i], pv, tab, xdot[i], unused, False,
+                      control_trig(u[i], pv))
+
+
+@nb.njit(cache=True, error_model="numpy")
 def rk4_work(
     x: np.ndarray,
     u: np.ndarray,

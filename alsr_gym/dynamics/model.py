@@ -99,7 +99,14 @@ def derivatives(
     ValueError
         If an input has the wrong shape or a non-finite entry (the message says which).
     """
-    out, _, single = _evaluate(x, u, params, wind)
+    pv = _check_params(params)
+    xb, ub, wb, single = _prepare(x, u, wind)
+    out = np.empty_like(xb)
+    # the derivatives alone: the same kernel as diagnostics(), with its validity scan off
+    if xb.shape[0] >= PARALLEL_THRESHOLD:
+        kernel.xdot_batch_parallel(xb, ub, wb, pv, table_for(params), out)
+    else:
+        kernel.xdot_batch(xb, ub, wb, pv, table_for(params), out)
     return out[0] if single else out
 
 

@@ -127,3 +127,31 @@ def test_inflow_converges_in_the_flight_envelope(params, speed, alpha, omega, th
     u[C.THETA0], u[C.B1] = th0, b1
     for p in (params, replace(params, options=replace(params.options, inflow="paper"))):
         assert diagnostics(x, u, p)["converged"] == 1.0
+
+
+def test_derivatives_without_diagnostics_are_the_kernels_with_them() -> None:
+    """``derivatives`` runs the kernel with its diagnostics off (they cost about seven
+    times the derivatives); the derivatives must be the bits the diagnostics kernel
+    writes beside them, on both presets' rotors (the stall table's included) and on the
+    serial and threaded loops, or the analysis and the estimators would see another model."""
+    from alsr_gym.dynamics import kernel
+    from alsr_gym.dynamics.model import PARALLEL_THRESHOLD
+    from alsr_gym.dynamics.stall import table_for
+    from alsr_gym.params import preset
+
+    rng = np.random.default_rng(7)
+    for name in ("alsr_av", "alsr_av_stall"):
+        p = preset(name)
+        for n in (5, PARALLEL_THRESHOLD + 3):
+            x = np.tile(table1_state(), (n, 1))
+            x[:, :6] += rng.normal(0.0, [8, 4, 6, 0.5, 0.5, 0.5], (n, 6))
+            x[:, 9:12] += rng.normal(0.0, 0.4, (n, 3))
+            x[:, 12] *= rng.uniform(0.5, 1.3, n)
+            u = np.tile(table1_controls(), (n, 1)) + rng.normal(0.0, 0.05, (n, 7))
+            wind = rng.normal(0.0, 3.0, (n, 3))
+            want = np.empty_like(x)
+            diag = np.empty((n, kernel.N_DIAG))
+            kernel.derivatives_batch(x, u, wind, p.packed, table_for(p), want, diag)
+            assert np.array_equal(derivatives(x, u, p, wind), want), (name, n)
+            # and the test can fail: the diagnostics were computed (and differ by row)
+            assert np.ptp(diag[:, kernel.D.ALPHA_MAX]) > 0
