@@ -53,6 +53,7 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
+import numba as nb
 import numpy as np
 from scipy.linalg import expm
 
@@ -209,8 +210,10 @@ class StateEstimator:
     the model (``substeps`` RK4 steps, as the env) in the estimated wind with the
     controls held over the step; the Jacobians (central
     differences, every :data:`JACOBIAN_PERIOD` s) are discretised by the matrix
-    exponential. The update is the Joseph-form EKF update of filterpy's
-    ``ExtendedKalmanFilter``, row by row (the tests check it against filterpy's).
+    exponential. The covariance prediction and the Joseph-form update are filterpy's
+    ``ExtendedKalmanFilter``'s, with the measurements (whose noise is uncorrelated)
+    folded in one at a time, compiled, row by row (:func:`ekf_predict_update`; the tests
+    check it against filterpy's).
     """
 
     def __init__(
@@ -317,7 +320,6 @@ class StateEstimator:
         self._count[rows] += 1
         phi, H = self._phi[rows], self._h[rows].copy()
         x = self.propagate(x, u)
-        P = phi @ P @ phi.transpose(0, 2, 1) + self.Q
         hx = self.measure(x, u)
         zz = z.copy()
         for k in _WRAP:
@@ -329,28 +331,112 @@ class StateEstimator:
         if not self.ground_speed:
             zz[:, 14] = hx[:, 14] = 0.0
             H[:, 14, :] = 0.0
-        R = np.tile(np.diag(np.r_[self.r_base, 1.0]), (len(rows), 1, 1))
+        r = np.tile(np.r_[self.r_base, 1.0], (len(rows), 1))  # R's diagonal
         radar = self.sensors.radar
         scale = self.sensors.scale
         r_std = scale * radar.noise_std(np.abs(z[:, 15]))
-        R[:, 15, 15] = np.maximum(r_std**2 + (scale * radar.bias_std) ** 2, 1e-8)
-        x, P = ekf_update(x, P, zz, hx, H, R)
+        r[:, 15] = np.maximum(r_std**2 + (scale * radar.bias_std) ** 2, 1e-8)
+        x, P = ekf_predict_update(x, P, phi, self.Q, zz, hx, H, r)
         self.x[rows], self.P[rows] = x, P
         return x[:, :13].copy()
 
 
-def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, hx: np.ndarray, H: np.ndarray,
-               R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The Joseph-form EKF update (filterpy's ``ExtendedKalmanFilter.update``) of m filters:
-    x (m, nx), P (m, nx, nx), z and hx (m, nz), H (m, nz, nx), R (m, nz, nz)."""
-    Ht = H.transpose(0, 2, 1)
-    PHt = P @ Ht
-    Sinv = np.linalg.inv(H @ PHt + R)
-    K = PHt @ Sinv
-    x = x + np.einsum("mij,mj->mi", K, z - hx)
-    ikh = np.eye(x.shape[1]) - K @ H
-    P = ikh @ P @ ikh.transpose(0, 2, 1) + K @ R @ K.transpose(0, 2, 1)
-    return x, P
+def ekf_predict_update(x: np.ndarray, P: np.ndarray, phi: np.ndarray, Q: np.ndarray,
+                       z: np.ndarray, hx: np.ndarray, H: np.ndarray,
+                       r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The covariance prediction and Joseph-form update of m filters with uncorrelated
+    measurement noise (filterpy's ``ExtendedKalmanFilter.predict`` covariance and
+    ``update``, which the tests check it against): x (m, nx) the predicted states, P
+    (m, nx, nx) the covariances before the prediction, phi (m, nx, nx) the transition
+    matrices, Q (nx, nx) the process noise, z and hx (m, nz) the measurements and their
+    prediction, H (m, nz, nx) the measurement Jacobians, r (m, nz) the measurement
+    variances (the diagonal of R). Returns the updated (x, P).
+
+    The measurements are folded in one at a time (compiled, row by row), each with the
+    scalar Joseph update; with a diagonal R that is the batch update exactly, and it costs
+    a third of the batched matrix form (no inverse). A measurement row of H that is all
+    zero carries no information and is skipped."""
+    n, nx = x.shape
+    if not (P.shape == phi.shape == (n, nx, nx) and Q.shape == (nx, nx) and hx.shape == z.shape
+            and z.shape[0] == n and H.shape == (n, z.shape[1], nx) and r.shape == z.shape):
+        raise ValueError(
+            f"ekf_predict_update: shapes x {x.shape}, P {P.shape}, phi {phi.shape}, Q "
+            f"{Q.shape}, z {z.shape}, hx {hx.shape}, H {H.shape}, r {r.shape} do not agree"
+        )
+    x_out = np.empty_like(x, dtype=np.float64)
+    p_out = np.empty_like(P, dtype=np.float64)
+    _ekf_rows(*(np.ascontiguousarray(a, dtype=np.float64) for a in (x, P, phi, Q, z, hx, H, r)),
+              x_out, p_out)
+    return x_out, p_out
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _ekf_rows(x: np.ndarray, P: np.ndarray, phi: np.ndarray, Q: np.ndarray, z: np.ndarray,
+              hx: np.ndarray, H: np.ndarray, r: np.ndarray, x_out: np.ndarray,
+              p_out: np.ndarray) -> None:
+    """:func:`ekf_predict_update`'s loop over the filters (the inner loops run along rows,
+    so they vectorise)."""
+    n, nx = x.shape
+    nz = z.shape[1]
+    a = np.empty((nx, nx))
+    ft = np.empty((nx, nx))
+    ph = np.empty(nx)
+    k = np.empty(nx)
+    mh = np.empty(nx)
+    for i in range(n):
+        fi, pi, pp = phi[i], P[i], p_out[i]
+        # P <- phi P phi^T + Q
+        for c in range(nx):
+            for d in range(nx):
+                a[c, d] = 0.0
+                ft[c, d] = fi[d, c]
+            for e in range(nx):
+                w = fi[c, e]
+                for d in range(nx):
+                    a[c, d] += w * pi[e, d]
+        for c in range(nx):
+            for d in range(nx):
+                pp[c, d] = Q[c, d]
+            for e in range(nx):
+                w = a[c, e]
+                for d in range(nx):
+                    pp[c, d] += w * ft[e, d]
+        xi = x_out[i]
+        for c in range(nx):
+            xi[c] = x[i, c]
+        for j in range(nz):
+            h = H[i, j]
+            # the innovation about the prediction (h and hx are linearised there), and
+            # P h as h^T P (P symmetric), over h's nonzero entries
+            y = z[i, j] - hx[i, j]
+            informative = False
+            for c in range(nx):
+                ph[c] = 0.0
+            for c in range(nx):
+                w = h[c]
+                if w != 0.0:
+                    informative = True
+                    y -= w * (xi[c] - x[i, c])
+                    for d in range(nx):
+                        ph[d] += w * pp[c, d]
+            if not informative:  # a zero row of H: no information
+                continue
+            hph = 0.0
+            for c in range(nx):
+                hph += h[c] * ph[c]
+            s = hph + r[i, j]
+            for c in range(nx):
+                k[c] = ph[c] / s
+                xi[c] += k[c] * y
+            # Joseph: (I - k h) P (I - k h)^T + r k k^T = M - (M h) k^T + r k k^T with
+            # M = P - k (P h)^T and M h = P h - k (h P h)
+            for c in range(nx):
+                mh[c] = ph[c] - k[c] * hph
+            rj = r[i, j]
+            for c in range(nx):
+                kc, mc, rk = k[c], mh[c], rj * k[c]
+                for d in range(nx):
+                    pp[c, d] = pp[c, d] - kc * ph[d] - mc * k[d] + rk * k[d]
 
 
 # The wind's random walk (m/s per s) and its initial uncertainty (m/s). The vertical
@@ -880,4 +966,4 @@ class LQRController:
 
 
 __all__ = ["ATTITUDE_ERROR_LIMIT", "GUIDANCE", "NZ", "LQRController", "LandingGuidance",
-           "StateEstimator", "ekf_update"]
+           "StateEstimator", "ekf_predict_update"]

@@ -19,7 +19,7 @@ from baselines.controller import (
     N_EKF,
     LQRController,
     StateEstimator,
-    ekf_update,
+    ekf_predict_update,
     ned_velocity_batch,
 )
 from baselines.lqr import schedule
@@ -27,31 +27,39 @@ from baselines.lqr import schedule
 SET = {"set_version": "v1", "split": "validation"}
 
 
-def test_ekf_update_is_filterpys() -> None:
-    """The batched Joseph-form update equals filterpy's ExtendedKalmanFilter.update on
-    random filters (nonlinear measurement given by its value and Jacobian)."""
+def test_ekf_predict_update_is_filterpys() -> None:
+    """The compiled covariance prediction and sequential Joseph update equal filterpy's
+    ExtendedKalmanFilter predict (covariance) and update on random filters with a
+    diagonal R (nonlinear measurement given by its value and Jacobian), an uninformative
+    measurement (a zero row of H) included."""
     from filterpy.kalman import ExtendedKalmanFilter
 
     rng = np.random.default_rng(3)
     m, nx, nz = 4, 6, 5
-    xs, ps, zs, hxs, hs, rs = [], [], [], [], [], []
-    for _ in range(m):
-        a = rng.normal(size=(nx, nx))
-        ps.append(a @ a.T + nx * np.eye(nx))
-        b = rng.normal(size=(nz, nz))
-        rs.append(b @ b.T + np.eye(nz))
-        xs.append(rng.normal(size=nx))
-        zs.append(rng.normal(size=nz))
-        hxs.append(rng.normal(size=nz))
-        hs.append(rng.normal(size=(nz, nx)))
-    x, p = ekf_update(np.array(xs), np.array(ps), np.array(zs), np.array(hxs),
-                      np.array(hs), np.array(rs))
+    a = rng.normal(size=(m, nx, nx))
+    ps = a @ a.transpose(0, 2, 1) + nx * np.eye(nx)
+    phis = np.eye(nx) + 0.1 * rng.normal(size=(m, nx, nx))
+    b = rng.normal(size=(nx, nx))
+    q = 0.01 * (b @ b.T)
+    rs = rng.uniform(0.2, 2.0, size=(m, nz))
+    xs, zs, hxs = rng.normal(size=(m, nx)), rng.normal(size=(m, nz)), rng.normal(size=(m, nz))
+    hs = rng.normal(size=(m, nz, nx))
+    hs[1, 2] = 0.0  # filter 1's third measurement says nothing
+    zs[1, 2] = hxs[1, 2] = 0.0
+    x, p = ekf_predict_update(xs, ps, phis, q, zs, hxs, hs, rs)
     for i in range(m):
         kf = ExtendedKalmanFilter(dim_x=nx, dim_z=nz)
-        kf.x, kf.P, kf.R = xs[i].copy(), ps[i].copy(), rs[i]
+        kf.x, kf.P, kf.F, kf.Q, kf.R = np.zeros(nx), ps[i].copy(), phis[i], q, np.diag(rs[i])
+        kf.predict()
+        kf.x = xs[i].copy()  # the state's prediction is the model's, not F x
         kf.update(zs[i], HJacobian=lambda _x, i=i: hs[i], Hx=lambda _x, i=i: hxs[i])
         np.testing.assert_allclose(x[i], kf.x, rtol=1e-10, atol=1e-12)
         np.testing.assert_allclose(p[i], kf.P, rtol=1e-9, atol=1e-12)
+    # and the test can fail: without the prediction the covariance is another
+    _, p2 = ekf_predict_update(xs, ps, np.tile(np.eye(nx), (m, 1, 1)), q, zs, hxs, hs, rs)
+    assert np.max(np.abs(p2 - p)) > 1e-3
+    with pytest.raises(ValueError, match="do not agree"):
+        ekf_predict_update(xs, ps, phis, q, zs, hxs, hs, rs[:, :-1])
 
 
 def test_ekf_jacobians_are_the_models_linearisation() -> None:
