@@ -262,7 +262,9 @@ _COMMON_ARGS = (
     ``sensor_noise`` (scale, 1.0), ``turbulence`` ("none", "light", "moderate", "severe",
     "random"), ``wind`` (NED m/s), ``gusts`` (True), ``randomize`` (parameters per episode),
     ``ground_effect`` (True; rotor ground effect near the ground), ``radar_altimeter`` (True;
-    the landing tasks' height feature from the radar altimeter), ``render_mode``
+    the landing tasks' height feature from the radar altimeter), ``reward_weights`` (a dict
+    of reward-term names to weights that replace the task's; only the reward changes),
+    ``render_mode``
     ("rgb_array", numpy alone; "human", a matplotlib window, advertised only where
     matplotlib is installed: the ``plot`` extra).
     ``reset(seed=..., options=...)`` accepts ``state`` (13 states),

@@ -83,6 +83,10 @@ class EnvOptions:
     radar_altimeter : bool
         The landing tasks' "radar height" feature from the radar altimeter
         (:mod:`.sensors`); off: the barometric altitude, as in the v0 ids.
+    reward_weights : tuple of (str, float) pairs
+        Weights that replace the task's own for the reward terms named (the names of
+        ``info["reward_terms"]``; ``gym.make`` takes a dict): finite and >= 0. Only the
+        reward changes; observations, endings and success are the task's. Default none.
     """
 
     task: str = "Stabilize"
@@ -99,6 +103,7 @@ class EnvOptions:
     randomize: bool = False
     ground_effect: bool = True
     radar_altimeter: bool = True
+    reward_weights: tuple[tuple[str, float], ...] = ()
     render_mode: str | None = None
     max_episode_steps: int | None = field(default=None, compare=False)
 
@@ -144,6 +149,7 @@ class EnvOptions:
                 f"got {self.turbulence!r}"
             )
         check_wind(self.wind, "wind")
+        check_reward_weights(self.reward_weights, self.spec.term_names)
         if self.render_mode not in (None, "rgb_array", "human"):
             raise ValueError(
                 f"render_mode must be None, 'rgb_array' or 'human', got {self.render_mode!r}"
@@ -189,7 +195,32 @@ def make_options(task: str, kwargs: Mapping[str, Any]) -> EnvOptions:
         kw["controls"] = tuple(kw["controls"])
     if "wind" in kw:
         kw["wind"] = tuple(check_wind(kw["wind"], "wind"))
+    if isinstance(kw.get("reward_weights"), Mapping):
+        kw["reward_weights"] = tuple(kw["reward_weights"].items())
     return EnvOptions(task=task, **kw)
+
+
+def check_reward_weights(value: Any, names: tuple[str, ...]) -> None:
+    """``reward_weights``: (term name, weight) pairs with the task's term names, each once,
+    the weights finite and >= 0."""
+    if not isinstance(value, tuple) or not all(
+        isinstance(p, tuple) and len(p) == 2 and isinstance(p[0], str) for p in value
+    ):
+        raise ValueError(
+            "reward_weights must be a dict of reward-term names to weights (or a tuple of "
+            f"(name, weight) pairs), got {value!r}"
+        )
+    seen = [n for n, _ in value]
+    unknown = sorted(set(seen) - set(names))
+    if unknown:
+        raise ValueError(f"reward_weights: unknown reward term(s) {unknown}; this task's "
+                         f"terms are {list(names)}")
+    if len(set(seen)) != len(seen):
+        raise ValueError(f"reward_weights names a term twice: {seen}")
+    for n, w in value:
+        _real(f"reward_weights[{n!r}]", w)
+        if not (math.isfinite(w) and w >= 0.0):
+            raise ValueError(f"reward_weights[{n!r}] must be finite and >= 0, got {w!r}")
 
 
 # The largest RK4 step (s). Measured with the default preset: the fastest eigenvalue of
@@ -289,6 +320,8 @@ def _cfg_vector(opts: EnvOptions, params: AircraftParams) -> np.ndarray:
     cfg[Cfg.MASK : Cfg.MASK + 7] = mask
     cfg[Cfg.NOISE_STD : Cfg.NOISE_STD + 15] = _NOISE_STD
     cfg[Cfg.W : Cfg.W + len(spec.weights)] = spec.weights
+    for name, weight in opts.reward_weights:
+        cfg[Cfg.W + spec.term_names.index(name)] = weight
     cfg[Cfg.TERMINAL_TERM] = int(spec.terms.TERMINAL)
     cfg[Cfg.GROUND_HANDLED] = 1.0 if spec.ground_handled else 0.0
     cfg[Cfg.RADAR] = 1.0 if opts.radar_altimeter else 0.0

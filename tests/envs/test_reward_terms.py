@@ -144,3 +144,45 @@ def test_forced_landing_sink_term_only_near_the_ground() -> None:
     x[8] = -20.0
     _call(forced_landing, x, 0.0, 41.8, ep, mem, cfg, t)
     assert t[forced_landing.T.SINK_RATE] == pytest.approx(-1.0)  # (12 - 6) / 6 = 1
+
+
+def test_reward_weights_replace_the_named_terms_weights_only() -> None:
+    """``reward_weights`` changes the reward by the named terms' new weights and nothing
+    else: the same seed gives the same observations, endings and other terms, and each
+    step's reward is the sum of the weighted terms it reports."""
+    import gymnasium as gym
+
+    import alsr_gym  # noqa: F401  (registers the ids)
+
+    plain = gym.make("ALSR/Recovery-v1")
+    shaped = gym.make("ALSR/Recovery-v1", reward_weights={"speed": 1.0, "alive": 0.0})
+    o1, _ = plain.reset(seed=11)
+    o2, _ = shaped.reset(seed=11)
+    assert np.array_equal(o1, o2)
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        a = rng.uniform(-0.3, 0.3, plain.action_space.shape).astype(np.float32)
+        s1, s2 = plain.step(a), shaped.step(a)
+        assert np.array_equal(s1[0], s2[0]) and s1[2:4] == s2[2:4]
+        t1, t2 = s1[4]["reward_terms"], s2[4]["reward_terms"]
+        assert t2["speed"] == pytest.approx(t1["speed"] * 10.0, rel=1e-12)  # 0.1 -> 1.0
+        assert t2["alive"] == 0.0 and t1["alive"] == pytest.approx(0.1)
+        assert {k: v for k, v in t2.items() if k not in ("speed", "alive")} == {
+            k: v for k, v in t1.items() if k not in ("speed", "alive")}
+        assert s2[1] == pytest.approx(sum(t2.values()), rel=1e-9, abs=1e-12)
+        assert s2[1] != pytest.approx(s1[1])  # and the test can fail: the reward moved
+
+
+@pytest.mark.parametrize(
+    ("weights", "match"),
+    [({"spd": 1.0}, "unknown reward term"), ({"speed": float("nan")}, "finite"),
+     ({"speed": -0.5}, ">= 0"), ({"speed": "1"}, "real number"),
+     ([("speed", 1.0)], "dict of reward-term names")],
+)
+def test_bad_reward_weights_are_refused(weights, match) -> None:  # type: ignore[no-untyped-def]
+    import gymnasium as gym
+
+    import alsr_gym  # noqa: F401
+
+    with pytest.raises(ValueError, match=match):
+        gym.make("ALSR/Recovery-v1", reward_weights=weights)
