@@ -353,9 +353,10 @@ def ekf_predict_update(x: np.ndarray, P: np.ndarray, phi: np.ndarray, Q: np.ndar
     variances (the diagonal of R). Returns the updated (x, P).
 
     The measurements are folded in one at a time (compiled, row by row), each with the
-    scalar Joseph update; with a diagonal R that is the batch update exactly, and it costs
-    a third of the batched matrix form (no inverse). A measurement row of H that is all
-    zero carries no information and is skipped."""
+    scalar Joseph update; with a diagonal R that is the batch update in exact arithmetic
+    (to rounding in floating point), with no matrix inverse, in about a quarter of the
+    time numpy's batched matrix form took here. A measurement row of H that is all zero
+    carries no information and is skipped."""
     n, nx = x.shape
     if not (P.shape == phi.shape == (n, nx, nx) and Q.shape == (nx, nx) and hx.shape == z.shape
             and z.shape[0] == n and H.shape == (n, z.shape[1], nx) and r.shape == z.shape):
