@@ -36,6 +36,8 @@ from typing import Any
 
 import numpy as np
 
+from alsr_gym.evaluation import TOUCHDOWN_TASKS
+
 from .config import CONFIGS, PPOConfig
 
 LEVELS = ("light", "moderate")
@@ -58,7 +60,7 @@ def sample(trial: Any, base: PPOConfig) -> dict[str, Any]:
 
 # the landing tasks' scores add a hundredth of a partial credit for the touchdown criteria
 # met (as the guidance's studies), which tells trials apart while few land
-GRADED = ("Landing", "ForcedLanding")
+GRADED = TOUCHDOWN_TASKS
 
 
 def validation_score(run: Path, task: str, cases: int) -> float:

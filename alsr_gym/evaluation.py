@@ -271,11 +271,19 @@ def graded_credit(res: list[dict[str, Any]]) -> float:
     return float(np.mean(out))
 
 
+# the tasks whose episodes end in a touchdown, graded by touchdown_credit
+TOUCHDOWN_TASKS = ("Landing", "ForcedLanding")
+
+
 def touchdown_credit(task: str, res: list[dict[str, Any]]) -> float:
     """The partial credit of a landing task's episodes, in [0, 1]: :func:`graded_credit`
-    on ForcedLanding, :func:`partial_credit` on Landing. The Optuna studies of the
-    guidance (``baselines.tune``) and of PPO (``agents.tune``) add a hundredth of it to
-    the success rate, which ranks their trials while few land."""
+    on ForcedLanding, :func:`partial_credit` on Landing (:data:`TOUCHDOWN_TASKS`; another
+    task is a ValueError). The Optuna studies of the guidance (``baselines.tune``) and of
+    PPO (``agents.tune``) add a hundredth of it to the success rate, which ranks their
+    trials while few land."""
+    if task not in TOUCHDOWN_TASKS:
+        raise ValueError(f"touchdown_credit: {task} has no touchdown; the landing tasks are "
+                         f"{TOUCHDOWN_TASKS}")
     return graded_credit(res) if task == "ForcedLanding" else partial_credit(task, res)
 
 
@@ -573,6 +581,7 @@ def plot_success(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
 
 __all__ = [
     "EVALUATION_LEVELS",
+    "TOUCHDOWN_TASKS",
     "Controller",
     "RandomPolicy",
     "Summary",

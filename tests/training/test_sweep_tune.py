@@ -110,3 +110,6 @@ def test_tune_scores_landing_touchdowns_with_partial_credit(
     no_contact = [{"success": False, "touchdown_sink_rate": math.nan}]
     monkeypatch.setattr(evaluation, "evaluate_batch", lambda *a, **k: no_contact)
     assert tune.validation_score(Path("unused"), "Landing", 1) == 0.0
+    # a task without a touchdown has no touchdown credit: asked for one, it is an error
+    with pytest.raises(ValueError, match="no touchdown"):
+        evaluation.touchdown_credit("Recovery", episodes)
