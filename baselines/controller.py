@@ -537,14 +537,16 @@ class LQRController:
             if task == "ForcedLanding" else None
         )
         self.guidance = guidance or GUIDANCE.get(task, LandingGuidance())
-        # the power-off glides' ratios (horizontal over vertical speed) at the design
-        # speeds, for the engine-out approach (increasing up to their best)
-        xt = np.stack([p.x_trim for p in self.sched.points])
-        vel = ned_velocity_batch(xt)
-        ratio = np.hypot(vel[:, 0], vel[:, 1]) / np.maximum(vel[:, 2], 1e-6)
-        best = int(np.argmax(ratio))
-        self._glide_ratio = ratio[: best + 1]
-        self._glide_speed = self.sched.speeds[: best + 1]
+        # ForcedLanding's design points are power-off glides: their ratios (horizontal over
+        # vertical speed) at the design speeds, for the engine-out approach (increasing up
+        # to their best); the powered tasks' trims have none
+        self._glide_ratio = self._glide_speed = np.zeros(0)
+        if task == "ForcedLanding":
+            vel = ned_velocity_batch(np.stack([p.x_trim for p in self.sched.points]))
+            ratio = np.hypot(vel[:, 0], vel[:, 1]) / np.maximum(vel[:, 2], 1e-6)
+            best = int(np.argmax(ratio))
+            self._glide_ratio = ratio[: best + 1]
+            self._glide_speed = self.sched.speeds[: best + 1]
         self.observation = observation_scaling(opts)
         # the task features the guidance reads, by name (the measured sink rate is one)
         self._sink = self.observation.feature_index("sink rate")
