@@ -257,6 +257,9 @@ def plots(
         return
 
     # time histories of three cases, moderate turbulence, each controller side by side
+    # (flown one episode at a time, after the sets: about half a minute in all)
+    print("plots: the time histories of three moderate cases per task", flush=True)
+    t0 = time.perf_counter()
     channels = {
         "Stabilize": (
             (10, "theta (deg)", 180 / math.pi),
@@ -300,6 +303,7 @@ def plots(
         fig.tight_layout()
         fig.savefig(out / f"time_histories_{task.lower()}.png", dpi=100)
         plt.close(fig)
+        print(f"plots: {task} time histories ({time.perf_counter() - t0:.0f} s so far)", flush=True)
 
     if any(r["kind"] in ("ppo", "residual") for r in rows):  # only for agents scored here
         learning_curves(out, tasks, checkpoints)
