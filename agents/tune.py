@@ -58,15 +58,11 @@ def sample(trial: Any, base: PPOConfig) -> dict[str, Any]:
     }
 
 
-# the landing tasks' scores add a hundredth of a partial credit for the touchdown criteria
-# met (as the guidance's studies), which tells trials apart while few land
-GRADED = TOUCHDOWN_TASKS
-
-
 def validation_score(run: Path, task: str, cases: int) -> float:
     """Mean success of a run's latest model over :data:`LEVELS` (validation split); on
-    the :data:`GRADED` tasks plus a hundredth of the touchdowns' partial credit
-    (:func:`alsr_gym.evaluation.touchdown_credit`)."""
+    the landing tasks (:data:`~alsr_gym.evaluation.TOUCHDOWN_TASKS`) plus a hundredth of
+    the touchdowns' partial credit (:func:`alsr_gym.evaluation.touchdown_credit`), as the
+    guidance's studies score, which tells trials apart while few land."""
     from alsr_gym.evaluation import evaluate_batch, touchdown_credit
 
     from .ppo import PPOPolicy
@@ -74,7 +70,7 @@ def validation_score(run: Path, task: str, cases: int) -> float:
     pol = PPOPolicy.load(run)
     res = evaluate_batch(pol, task, LEVELS, cases, set_version="v1", split="validation")
     success = float(np.mean([r["success"] for r in res]))
-    if task not in GRADED:
+    if task not in TOUCHDOWN_TASKS:
         return success
     return success + 0.01 * touchdown_credit(task, res)
 
@@ -232,7 +228,7 @@ def main(argv: list[str] | None = None) -> int:
                    "validation_cases_per_level": args.cases, "levels": list(LEVELS),
                    "sampler": "TPE", "pruner": "median", "seed": args.seed,
                    "objective": ("mean success + 0.01 x touchdown partial credit"
-                                 if args.task in GRADED else "mean success")},
+                                 if args.task in TOUCHDOWN_TASKS else "mean success")},
         "best": {"trial": best.number, "validation_success": best.value,
                  "params": best.params},
         "trials": [{"number": t.number, "state": t.state.name, "params": t.params,

@@ -324,12 +324,10 @@ class StateEstimator:
         zz = z.copy()
         for k in _WRAP:
             zz[:, k] = hx[:, k] + _wrap(zz[:, k] - hx[:, k])
-        # what the task does not measure, or a radar without a return: no information
-        use_radar = radar_ok & self.radar
-        zz[~use_radar, 15] = hx[~use_radar, 15] = 0.0
-        H[~use_radar, 15, :] = 0.0
+        # what the task does not measure, or a radar without a return: no information (a
+        # zero row of H, which the update skips)
+        H[~(radar_ok & self.radar), 15, :] = 0.0
         if not self.ground_speed:
-            zz[:, 14] = hx[:, 14] = 0.0
             H[:, 14, :] = 0.0
         r = np.tile(np.r_[self.r_base, 1.0], (len(rows), 1))  # R's diagonal
         radar = self.sensors.radar
