@@ -52,34 +52,57 @@ def unmet(x: np.ndarray, airspeed: np.ndarray, omega_nominal: float) -> list[str
     return [k for k in CRITERIA if fails[k].mean() > 0.5]
 
 
-def fly(policy: Any, seed: int, options: dict[str, Any], env: Any) -> tuple[bool, str,
-                                                                               np.ndarray,
-                                                                               np.ndarray]:
-    """One episode: (success, reason, true states (T, 13), measured airspeeds (T,))."""
-    from alsr_gym.envs.models import observation_scaling
+class _Recorder:
+    """A batched controller, with every step's true states and measured airspeeds kept
+    (the state and observation it acts on)."""
 
-    scaling = observation_scaling(env)
-    obs, info = env.reset(seed=seed, options=options)
-    policy.reset()
-    states, speeds, start = [], [], True
-    while True:
-        action, _ = policy.predict(obs[None, :], None, np.array([start]), True)
-        start = False
-        obs, _, term, trunc, info = env.step(np.asarray(action[0], dtype=np.float32))
-        states.append(info["state"])
-        speeds.append(float(scaling.decode(obs)[0][0]))
-        if term or trunc:
-            m = env.unwrapped.episode_metrics()
-            return bool(m["success"]), str(m["reason"]), np.array(states), np.array(speeds)
+    batched = True
+
+    def __init__(self, policy: Any, scaling: Any) -> None:
+        self.policy, self.scaling = policy, scaling
+        self.states: list[np.ndarray] = []
+        self.speeds: list[np.ndarray] = []
+        self._x: np.ndarray | None = None
+
+    def reset(self) -> None:
+        self.policy.reset()
+
+    def update_info(self, info: dict[str, Any]) -> None:
+        self._x = np.asarray(info["state"], dtype=float)  # a copy each step
+
+    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
+                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+        assert self._x is not None, "update_info first"
+        self.states.append(self._x)
+        self.speeds.append(self.scaling.decode(obs)[0][:, 0])
+        return self.policy.predict(obs, state, episode_start, deterministic)  # type: ignore[no-any-return]
+
+
+def level_misses(policy: Any, level: str, cases: int) -> list[tuple[int, str, list[str], float]]:
+    """(case, the env's reason, the criteria unmet, the mean measured airspeed) of each
+    unsuccessful episode of ``policy`` on ``cases`` validation cases at ``level``, all
+    flown in one batch (:func:`alsr_gym.evaluation.evaluate_batch`; row i is case i)."""
+    from alsr_gym.envs.batch import make_options
+    from alsr_gym.envs.models import observation_scaling
+    from alsr_gym.evaluation import evaluate_batch
+    from alsr_gym.params import preset
+
+    opts = make_options("Recovery", {})
+    rec = _Recorder(policy, observation_scaling(opts))
+    res = evaluate_batch(rec, "Recovery", level, cases, set_version="v1", split="validation")
+    X, V = np.stack(rec.states), np.stack(rec.speeds)
+    omega_nominal = preset(opts.preset).rotor.nominal_speed
+    out = []
+    for i, r in enumerate(res):
+        if r["success"]:
+            continue
+        lo = max(0, r["steps"] - HOLD_STEPS)
+        x, v = X[lo : r["steps"], i], V[lo : r["steps"], i]
+        out.append((i, str(r["reason"]), unmet(x, v, omega_nominal), float(v.mean())))
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
-    import gymnasium as gym
-
-    import alsr_gym  # noqa: F401  (registers the ids)
-    from alsr_gym.envs import evaluation_set
-    from alsr_gym.params import preset
-
     from .compare import agent_folders
     from .ppo import PPOPolicy
 
@@ -94,8 +117,6 @@ def main(argv: list[str] | None = None) -> int:
     if not found:
         p.error(f"no ppo_recovery_s* checkpoints in {args.checkpoints}")
     t0 = time.perf_counter()
-    env = gym.make("ALSR/Recovery-v1")
-    omega_nominal = preset("alsr_av").rotor.nominal_speed
     misses: list[dict[str, Any]] = []
     counts: dict[tuple[Any, str], Counter[str]] = {}
     n_miss: dict[tuple[Any, str], int] = {}
@@ -103,18 +124,12 @@ def main(argv: list[str] | None = None) -> int:
         policy = PPOPolicy.load(folder)
         for level in LEVELS:
             key = (seed, level)
-            counts[key], n_miss[key] = Counter(), 0
-            for case, (ep_seed, opts) in enumerate(
-                    evaluation_set("Recovery", level, args.cases, "v1", "validation")):
-                ok, reason, x, v = fly(policy, ep_seed, opts, env)
-                if ok:
-                    continue
-                which = unmet(x[-HOLD_STEPS:], v[-HOLD_STEPS:], omega_nominal)
-                n_miss[key] += 1
-                counts[key].update(which)
-                misses.append({"seed": seed, "level": level, "case": case, "reason": reason,
-                               "unmet": which,
-                               "airspeed": round(float(v[-HOLD_STEPS:].mean()), 2)})
+            found_here = level_misses(policy, level, args.cases)
+            n_miss[key] = len(found_here)
+            counts[key] = Counter(c for _, _, which, _ in found_here for c in which)
+            misses += [{"seed": seed, "level": level, "case": case, "reason": reason,
+                         "unmet": which, "airspeed": round(speed, 2)}
+                        for case, reason, which, speed in found_here]
             print(f"seed {seed} {level}: {n_miss[key]} misses {dict(counts[key])}", flush=True)
     wall = time.perf_counter() - t0
     out = Path(args.out)
