@@ -17,8 +17,10 @@ flare has begun, and puts each episode that is not a success in one class
 - otherwise the env's reason.
 
 Writes ``misses_forcedlanding.json`` (each miss: case, level, class, the env's reason,
-the touchdown's distance from the mark) and ``misses_forcedlanding.md`` (the counts per
-level). The test split is never flown.
+the touchdown's distance from the mark, along and across the heading, and the flare's
+start: :func:`touchdown_geometry`) and ``misses_forcedlanding.md`` (the counts per level,
+and where the successes' and the misses' touchdowns and flares were). The test split is
+never flown.
 """
 
 from __future__ import annotations
@@ -70,6 +72,23 @@ def classify(x: np.ndarray, to_go: np.ndarray, cross: np.ndarray, flaring: np.nd
     return "long" if past > 0 else "short"
 
 
+def touchdown_geometry(x: np.ndarray, to_go: np.ndarray, cross: np.ndarray,
+                       flaring: np.ndarray) -> dict[str, float]:
+    """Where one episode (the arrays of :func:`classify`) ended against the mark and how
+    its flare began: ``past_mark`` (m along the last step's heading, positive past the
+    mark, negative short of it), ``right_of_mark`` (m across it, positive to the right),
+    and at the flare's start (the last step where there was none) its height, the
+    distance to the mark and the bank (deg)."""
+    psi = float(x[-1, S.PSI])
+    tg, cr = float(to_go[-1]), float(cross[-1])
+    k = int(np.argmax(flaring)) if flaring.any() else len(x) - 1
+    return {"past_mark": -(tg * math.cos(psi) + cr * math.sin(psi)),
+            "right_of_mark": tg * math.sin(psi) - cr * math.cos(psi),
+            "flare_height": float(-x[k, S.ZE]),
+            "flare_distance": float(math.hypot(to_go[k], cross[k])),
+            "flare_bank": float(math.degrees(x[k, S.PHI]))}
+
+
 class _Recorder:
     """The controller, with every step's true state, mark position and flare flag kept."""
 
@@ -107,14 +126,25 @@ def misses(cases: int) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     X, M, F = np.stack(rec.states), np.stack(rec.marks), np.stack(rec.flaring)
     out = []
     for i, r in enumerate(res):
+        n = r["steps"]
+        geo = touchdown_geometry(X[:n, i], M[:n, i, 0], M[:n, i, 1], F[:n, i])
+        r.update({k: round(v, 1) for k, v in geo.items()})
         if r["success"]:
             continue
-        n = r["steps"]
         cls = classify(X[:n, i], M[:n, i, 0], M[:n, i, 1], F[:n, i], r["reason"])
         out.append({"case": i % cases, "level": LEVELS[i // cases], "class": cls,
                     "reason": r["reason"],
-                    "distance_from_mark": round(float(r["distance_from_mark"]), 1)})
+                    "distance_from_mark": round(float(r["distance_from_mark"]), 1),
+                    **{k: r[k] for k in geo}})
     return res, out
+
+
+def _spread(values: list[float]) -> str:
+    """'median [10th-90th percentile]' of a list, '-' when empty."""
+    if not values:
+        return "-"
+    p10, p50, p90 = np.percentile(values, [10, 50, 90])
+    return f"{p50:.0f} [{p10:.0f} to {p90:.0f}]"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -152,6 +182,19 @@ def main(argv: list[str] | None = None) -> int:
               + " |")
     md.append("| success | " + " | ".join(f"{100 * success[lv]:.0f} %" for lv in LEVELS)
               + " |")
+    # where the episodes ended along and across the heading, and where their flares began
+    md += ["", "Every episode's touchdown against the mark (m; median [10th to 90th "
+           "percentile]; past the mark along the last heading, negative short of it; across "
+           "it, positive right) and the distance from the mark at the flare's start:", "",
+           "| level | episodes | n | past the mark | right of the mark | flare begun at |",
+           "|---|---|---|---|---|---|"]
+    for k, lv in enumerate(LEVELS):
+        rows = res[k * args.cases:(k + 1) * args.cases]
+        for name, keep in (("successes", True), ("misses", False)):
+            sel = [r for r in rows if bool(r["success"]) == keep and r["reason"] == "touchdown"]
+            md.append(f"| {lv} | {name} (touchdowns) | {len(sel)} | "
+                      + " | ".join(_spread([r[f] for r in sel]) for f in
+                                   ("past_mark", "right_of_mark", "flare_distance")) + " |")
     (dest / "misses_forcedlanding.md").write_text("\n".join(md) + "\n")
     print("\n".join(md[4:]))
     return 0

@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from alsr_gym.dynamics import StateIdx as S
-from baselines.misses import classify
+from baselines.misses import classify, touchdown_geometry
 
 _DEG = math.pi / 180.0
 
@@ -50,3 +50,21 @@ def test_a_crash_after_a_banked_flare_is_a_departure() -> None:
     x, to_go, cross, flaring = banked
     flaring[:] = False  # no flare at all: the crash is not the flare's
     assert classify(x, to_go, cross, flaring, "hard landing") == "hard landing"
+
+
+def test_touchdown_geometry_of_a_known_final() -> None:
+    # a final on heading 40 deg ending 90 m past the mark, flown 30 m to its right
+    psi = 40 * _DEG
+    x, to_go, cross, flaring = _straight(psi, 90.0)
+    to_go, cross = to_go + 30.0 * math.sin(psi), cross - 30.0 * math.cos(psi)
+    geo = touchdown_geometry(x, to_go, cross, flaring)
+    assert math.isclose(geo["past_mark"], 90.0, abs_tol=1e-9)
+    assert math.isclose(geo["right_of_mark"], 30.0, abs_tol=1e-9)
+    # the flare begins at sample 150 of 200: 150/199 of the way from -600 m to +90 m
+    k = 150
+    along = -600.0 + 690.0 * k / 199
+    assert math.isclose(geo["flare_distance"], math.hypot(along, 30.0), rel_tol=1e-9)
+    assert math.isclose(geo["flare_height"], 200.0 * (1 - k / 199), rel_tol=1e-9)
+    short = touchdown_geometry(*_straight(-120 * _DEG, -50.0))
+    assert math.isclose(short["past_mark"], -50.0, abs_tol=1e-9)
+    assert math.isclose(short["right_of_mark"], 0.0, abs_tol=1e-9)
