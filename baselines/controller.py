@@ -123,6 +123,13 @@ class LandingGuidance:
     speed_max: float = 78.0  # m/s: the engine-out plan's fastest glide (short of the mark)
     final_height: float = 30.0  # m: wings level and the heading held below it (ForcedLanding)
     turn_rate: float = 0.1  # rad/s
+    # S-turns (weave_angle > 0, with the stretch): off the stretching leg and above
+    # weave_floor, while the glide at approach_speed would still overshoot by more than
+    # weave_margin of glide ratio, the heading swings weave_angle either side of the
+    # bearing to the mark (the height lost in the swings, the track kept on the mark)
+    weave_angle: float = 0.0  # rad
+    weave_floor: float = 60.0  # m
+    weave_margin: float = 0.1
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -131,10 +138,12 @@ class LandingGuidance:
                 raise ValueError(f"LandingGuidance.{f.name} must be a finite number, got {v!r}")
         if (self.flare_tau_min <= 0 or self.approach_speed <= 0 or self.flare_height < 0
                 or self.flare_time < 0 or self.flare_ramp < 0 or self.speed_rate < 0
-                or self.flare_rate < 0 or self.stretch_angle < 0 or self.turn_rate <= 0):
+                or self.flare_rate < 0 or self.stretch_angle < 0 or self.turn_rate <= 0
+                or not 0 <= self.weave_angle < math.pi / 2):
             raise ValueError("LandingGuidance: flare_tau_min and approach_speed must be > 0; "
                              "flare_height, flare_time, flare_ramp, speed_rate, flare_rate "
-                             "and stretch_angle >= 0; turn_rate > 0")
+                             "and stretch_angle >= 0; turn_rate > 0; weave_angle in "
+                             "[0, pi/2)")
 
 
 # the guidance of each landing task (tuned on the validation split, see baselines.tune)
@@ -665,6 +674,7 @@ class LQRController:
         self._psi_rate = np.zeros(n)  # the coordinated turn's heading rate
         self._bank = np.zeros(n)  # and its bank
         self._stretching = np.zeros(n, dtype=np.bool_)  # on the path-stretching leg
+        self._weave_side = np.ones(n)  # the side the S-turn swings to next
         self._holding = np.zeros(n, dtype=np.bool_)  # wings level, the heading held
         self._true_state: np.ndarray | None = None
         if self.estimator is not None:
@@ -815,6 +825,7 @@ class LQRController:
             self._psi_rate[new] = 0.0
             self._bank[new] = 0.0
             self._stretching[new] = True
+            self._weave_side[new] = -self._plan_side[new]
             self._holding[new] = False
             self._started_plan[new] = True
         lo, hi = self._glide_ratio[0], self._glide_ratio[-1]
@@ -842,6 +853,17 @@ class LQRController:
             self._stretching = stretch
             # the stretching leg is stretch_angle off the bearing to the mark
             want = bearing + np.where(stretch, self._plan_side * g.stretch_angle, 0.0)
+            if g.weave_angle > 0:
+                # S-turns while still high off the stretch: the side flips once the
+                # heading is within 3 deg of its swing
+                r_floor = np.interp(g.approach_speed, self._glide_speed, self._glide_ratio)
+                high = ((dist - g.aim_short) / np.maximum(h_energy - g.flare_height, 1.0)
+                        < r_floor - g.weave_margin)
+                weave = ~stretch & high & (h > g.weave_floor)
+                swing = bearing + self._weave_side * g.weave_angle
+                flip = weave & (np.abs(_wrap(swing - x[:, S.PSI])) < 3 * _DEG)
+                self._weave_side = np.where(flip, -self._weave_side, self._weave_side)
+                want = np.where(weave, bearing + self._weave_side * g.weave_angle, want)
             # an outer loop on the heading: a coordinated turn's bank, proportional to the
             # heading error, at most the bank of a turn at turn_rate, moving 10 deg/s at
             # most; wings level in the flare, its heading held from its start

@@ -63,6 +63,8 @@ SPACES: dict[str, dict[str, tuple[float, float]]] = {
         "flare_collective": (0.0, 8 * _DEG), "flare_ramp": (0.05, 1.0),
         "cushion_height": (0.8, 5.0), "flare_sink_gain": (0.0, 0.12),
         "flare_tau_min": (0.5, 3.0),
+        "weave_angle": (0.0, 35 * _DEG), "weave_floor": (20.0, 150.0),
+        "weave_margin": (-0.2, 0.3),
     },
 }
 
@@ -79,21 +81,28 @@ def score(task: str, guidance: LandingGuidance, cases: int, estimator: str = "ek
     return float(np.mean(list(per.values()))) + 0.01 * touchdown_credit(task, res), per
 
 
-def study(task: str, trials: int, cases: int, seed: int, estimator: str) -> Any:
+def study(task: str, trials: int, cases: int, seed: int, estimator: str,
+          params: list[str] | None = None) -> Any:
+    """The Optuna study over the task's space, or (``params``) over those constants
+    alone, the others held at the shipped guidance's."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=min(20, trials))
     st = optuna.create_study(direction="maximize", sampler=sampler)
-    shipped = asdict(GUIDANCE.get(task, LandingGuidance()))
-    st.enqueue_trial({k: v for k, v in shipped.items() if k in SPACES[task]})  # shipped first
+    base = GUIDANCE.get(task, LandingGuidance())
+    shipped = asdict(base)
+    space = {k: SPACES[task][k] for k in (params or SPACES[task])}
+    st.enqueue_trial({k: v for k, v in shipped.items() if k in space})  # shipped first
+    held = shipped if params else {}  # a full study starts from the defaults
     t0 = time.perf_counter()
 
     def objective(trial: Any) -> float:
-        g = LandingGuidance(**{k: trial.suggest_float(k, lo, hi)
-                               for k, (lo, hi) in SPACES[task].items()})
+        g = LandingGuidance(**{**held, **{k: trial.suggest_float(k, lo, hi)
+                                          for k, (lo, hi) in space.items()}})
         value, per = score(task, g, cases, estimator)
         trial.set_user_attr("per_level", per)
+        trial.set_user_attr("guidance", asdict(g))
         done = trial.number + 1
         elapsed = time.perf_counter() - t0
         best = max(value, st.best_value if done > 1 else value)
@@ -113,23 +122,31 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--cases", type=int, default=60, help="validation cases per level")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--estimator", default="ekf", choices=("ekf", "none"))
+    p.add_argument("--params", nargs="+", metavar="NAME",
+                   help="tune these constants alone, the others held at the shipped "
+                        "guidance's (default: the task's whole space from the defaults)")
     p.add_argument("--out", default="results/lqr")
     args = p.parse_args(argv)
     if args.trials < 1 or not 1 <= args.cases <= 1000:
         p.error("--trials must be >= 1 and --cases in [1, 1000]")
+    unknown = sorted(set(args.params or ()) - set(SPACES[args.task]))
+    if unknown:
+        p.error(f"--params: not in {args.task}'s space: {', '.join(unknown)} "
+                f"(the space: {', '.join(SPACES[args.task])})")
     try:
         import optuna  # noqa: F401
     except ImportError:
         p.error("needs optuna: pip install 'alsr-gym[tune]'")
     t0 = time.perf_counter()
-    st = study(args.task, args.trials, args.cases, args.seed, args.estimator)
+    st = study(args.task, args.trials, args.cases, args.seed, args.estimator, args.params)
     wall = time.perf_counter() - t0
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     best = st.best_trial
     record = {
         "task": args.task,
-        "guidance": best.params,
+        "guidance": best.user_attrs["guidance"],
+        "tuned": sorted(best.params),
         "validation_success": best.user_attrs["per_level"],
         "objective": best.value,
         "study": {"sampler": "TPE", "seed": args.seed, "trials": args.trials,
@@ -140,16 +157,17 @@ def main(argv: list[str] | None = None) -> int:
                                                          else sys.argv[1:]),
     }
     (out / f"guidance_{args.task.lower()}.json").write_text(json.dumps(record, indent=1) + "\n")
+    cols = args.params or list(SPACES[args.task])
     ranked = sorted((t for t in st.trials if t.value is not None), key=lambda t: -t.value)
     md = [f"# {args.task} guidance: the ten best of {args.trials} trials", "",
           f"TPE (seed {args.seed}), LQR + {args.estimator}, {args.cases} v1 validation cases "
           f"per level; {wall / 60:.1f} min. `{record['command']}`", "",
-          "| trial | " + " | ".join(LEVELS) + " | " + " | ".join(SPACES[args.task]) + " |",
-          "|---" * (1 + len(LEVELS) + len(SPACES[args.task])) + "|"]
+          "| trial | " + " | ".join(LEVELS) + " | " + " | ".join(cols) + " |",
+          "|---" * (1 + len(LEVELS) + len(cols)) + "|"]
     for t in ranked[:10]:
         per = t.user_attrs["per_level"]
         md.append(f"| {t.number} | " + " | ".join(f"{100 * per[lv]:.0f} %" for lv in LEVELS)
-                  + " | " + " | ".join(f"{t.params[k]:.3g}" for k in SPACES[args.task]) + " |")
+                  + " | " + " | ".join(f"{t.params[k]:.3g}" for k in cols) + " |")
     (out / f"guidance_{args.task.lower()}.md").write_text("\n".join(md) + "\n")
     print(f"best: {best.params} -> {best.user_attrs['per_level']}")
     return 0

@@ -18,7 +18,7 @@ G = 9.81
 @pytest.mark.parametrize(
     "field, value",
     [("flare_rate", -0.1), ("stretch_angle", -0.2), ("turn_rate", 0.0), ("turn_rate", -1.0),
-     ("speed_max", math.nan)],
+     ("speed_max", math.nan), ("weave_angle", -0.1), ("weave_angle", 2.0)],
 )
 def test_guidance_constants_are_checked(field: str, value: float) -> None:
     with pytest.raises(ValueError, match="LandingGuidance"):
@@ -84,6 +84,28 @@ def test_stretch_turns_away_while_too_high() -> None:
         # the far one homes on the mark: its bank follows the small bearing error
         bearing = math.atan2(cross, 1400.0) - math.atan2(cross, 1400.0)
         assert abs(ctrl._bank[1]) <= 1.5 * abs(bearing) + 1e-12
+
+
+def test_s_turns_swing_either_side_while_high_off_the_stretch() -> None:
+    """Off the stretching leg and too high for the glide at approach speed, the heading
+    reference swings weave_angle to one side of the bearing to the mark, then, once the
+    heading is there, to the other; a start the glide only just reaches is not weaved."""
+    g = replace(GUIDANCE["ForcedLanding"], stretch_floor=1e4, weave_angle=0.3,
+                weave_floor=0.0, weave_margin=0.0)
+    ctrl = LQRController("ForcedLanding", "none", guidance=g)
+    ctrl._resize(2)
+    x, _, h, feat, sink = _plan_inputs(2, np.zeros(2), h=300.0)
+    to_go = np.array([600.0, 1400.0])  # ratios about 1.7 (too high) and 4.4 (short)
+    for _ in range(100):
+        ctrl._glide_plan(x, to_go, h, feat, sink)
+    side = ctrl._weave_side[0]
+    assert np.sign(ctrl._bank[0]) == side and not ctrl._stretching[0]
+    assert abs(ctrl._bank[1]) < 1e-12  # on the bearing, not weaving
+    x[0, S.PSI] = side * 0.3  # the swing reached: the next one goes the other way
+    for _ in range(100):
+        ctrl._glide_plan(x, to_go, h, feat, sink)
+    assert ctrl._weave_side[0] == -side and np.sign(ctrl._bank[0]) == -side
+    assert abs(ctrl._bank[1]) < 1e-12
 
 
 def test_attitude_flare_pitch_ramp() -> None:
