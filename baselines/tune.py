@@ -1,6 +1,10 @@
 """Tune the landing guidance on the validation split (Optuna, TPE sampler, seeded).
 
     python -m baselines.tune --task Landing --trials 120 --cases 60 --out results/lqr
+    python -m baselines.tune --task ForcedLanding --params weave_angle weave_floor ...
+
+(``--params``: a second-stage study of those constants alone, the others held at the
+shipped guidance's, as ``results/lqr/sturns/`` ran.)
 
 Each trial flies the LQR + EKF with one :class:`~baselines.controller.LandingGuidance`
 over ``--cases`` cases of the v1 validation split at light and moderate turbulence (one
@@ -51,7 +55,7 @@ SPACES: dict[str, dict[str, tuple[float, float]]] = {
     # speed_max; no slower than dive_speed below dive_height), the path stretched by a
     # leg stretch_angle off the bearing to the mark while the glide would overshoot, and
     # an attitude flare (the pitch reference rising at flare_rate to flare_pitch, the
-    # collective cushion below cushion_height)
+    # collective cushion below cushion_height), S-turns while still high off the stretch
     "ForcedLanding": {
         "approach_speed": (32.0, 42.0), "aim_short": (0.0, 250.0),
         "flare_time": (0.0, 3.0), "flare_height": (3.0, 25.0),

@@ -42,7 +42,7 @@ def test_coordinated_turn_bank_and_rate() -> None:
     on 1.5 times the heading error, capped at the bank of a turn at ``turn_rate``,
     atan(V turn_rate / g), and the heading rate reference is the coordinated turn's,
     g tan(bank) / V."""
-    g = replace(GUIDANCE["ForcedLanding"], stretch_floor=1e4)  # no stretching: homing
+    g = replace(GUIDANCE["ForcedLanding"], stretch_floor=1e4, weave_angle=0.0)  # homing
     ctrl = LQRController("ForcedLanding", "none", guidance=g)
     errors = np.array([-0.9, -0.05, 0.0, 0.04, 0.9])  # rad, mark minus heading
     ctrl._resize(len(errors))
@@ -57,7 +57,7 @@ def test_coordinated_turn_bank_and_rate() -> None:
 
 
 def test_bank_moves_at_ten_degrees_per_second() -> None:
-    g = replace(GUIDANCE["ForcedLanding"], stretch_floor=1e4)
+    g = replace(GUIDANCE["ForcedLanding"], stretch_floor=1e4, weave_angle=0.0)
     ctrl = LQRController("ForcedLanding", "none", guidance=g)
     ctrl._resize(1)
     x, to_go, h, feat, sink = _plan_inputs(1, np.array([-1.0]))
