@@ -158,14 +158,14 @@ GUIDANCE: dict[str, LandingGuidance] = {
     # the best of 160 TPE trials on 30 v1 validation cases per level (success, then a
     # hundredth of how near the touchdowns came to the criteria):
     # results/lqr/guidance_forcedlanding.json (90 / 53 % there; 85 / 52 % on 100 cases),
-    # then S-turns and stretch_speed 35 m/s, chosen by hand probes and two 7-constant
-    # studies (results/lqr/sturns/: 86 / 63 % on 600 validation cases per level, from
-    # 83 / 57 %)
+    # then S-turns, stretch_speed 35 m/s and turn_rate 0.19 rad/s, chosen by hand probes
+    # and two 7-constant studies (results/lqr/sturns/: 89 / 66 % on 600 validation cases
+    # per level, from 83 / 57 %)
     "ForcedLanding": LandingGuidance(
         approach_speed=38.93, aim_short=114.8, flare_time=1.783, flare_height=22.7,
         flare_pitch=0.04161, flare_rate=0.6991, speed_rate=2.177, dive_height=82.01,
         dive_speed=40.13, speed_max=41.34, stretch_angle=0.929, stretch_floor=166.8,
-        stretch_speed=35.0, turn_rate=0.1726, final_height=21.3,
+        stretch_speed=35.0, turn_rate=0.19, final_height=21.3,
         flare_collective=0.03996, flare_ramp=0.1444, cushion_height=4.393,
         flare_sink_gain=0.1117, flare_tau_min=1.359,
         weave_angle=0.35, weave_floor=40.0, weave_margin=0.0,
