@@ -77,8 +77,8 @@ def touchdown_geometry(x: np.ndarray, to_go: np.ndarray, cross: np.ndarray,
     """Where one episode (the arrays of :func:`classify`) ended against the mark and how
     its flare began: ``past_mark`` (m along the last step's heading, positive past the
     mark, negative short of it), ``right_of_mark`` (m across it, positive to the right),
-    and at the flare's start (the last step where there was none) its height, the
-    distance to the mark and the bank (deg)."""
+    and at the flare's start (its first step; the last step where there was no flare)
+    its height, the distance to the mark and the bank (deg)."""
     psi = float(x[-1, S.PSI])
     tg, cr = float(to_go[-1]), float(cross[-1])
     k = int(np.argmax(flaring)) if flaring.any() else len(x) - 1

@@ -94,8 +94,7 @@ def study(task: str, trials: int, cases: int, seed: int, estimator: str,
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=min(20, trials))
     st = optuna.create_study(direction="maximize", sampler=sampler)
-    base = GUIDANCE.get(task, LandingGuidance())
-    shipped = asdict(base)
+    shipped = asdict(GUIDANCE.get(task, LandingGuidance()))
     space = {k: SPACES[task][k] for k in (params or SPACES[task])}
     st.enqueue_trial({k: v for k, v in shipped.items() if k in space})  # shipped first
     held = shipped if params else {}  # a full study starts from the defaults
