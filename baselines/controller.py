@@ -816,7 +816,8 @@ class LQRController:
         that reaches the aim point from here (clipped to what the power-off trims reach)
         and the speed whose trimmed glide has it; laterally, the straight line from the
         start to the mark, or (``stretch_angle`` > 0) homing on the mark with the path
-        stretched while even the glide at ``approach_speed`` would overshoot."""
+        stretched while even the glide at ``approach_speed`` would overshoot, and S-turns
+        about the bearing to the mark (``weave_angle`` > 0) while still high after it."""
         g = self.guidance
         cross = feat[:, self._feature["cross-track error"]]
         new = ~self._started_plan

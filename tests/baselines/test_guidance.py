@@ -89,7 +89,7 @@ def test_stretch_turns_away_while_too_high() -> None:
 def test_s_turns_swing_either_side_while_high_off_the_stretch() -> None:
     """Off the stretching leg and too high for the glide at approach speed, the heading
     reference swings weave_angle to one side of the bearing to the mark, then, once the
-    heading is there, to the other; a start the glide only just reaches is not weaved."""
+    heading is there, to the other; a start the glide cannot reach is not weaved."""
     g = replace(GUIDANCE["ForcedLanding"], stretch_floor=1e4, weave_angle=0.3,
                 weave_floor=0.0, weave_margin=0.0)
     ctrl = LQRController("ForcedLanding", "none", guidance=g)
