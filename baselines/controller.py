@@ -130,15 +130,6 @@ class LandingGuidance:
     weave_angle: float = 0.0  # rad
     weave_floor: float = 60.0  # m
     weave_margin: float = 0.1
-    # the turn back as geometry (an experiment, results/lqr/turnback/): with turn_sink
-    # > 0 the stretch's end is judged from the tangent to the mark off an arc at
-    # turn_rate (:func:`turn_back`), the arc's height lost at turn_sink times the sink
-    # rate (0: the straight line to the mark, half the turn's time at the sink rate);
-    # the stretch also ends when that arc would end below turn_done_height or the
-    # tangent be shorter than final_length (0: no such end)
-    turn_done_height: float = 0.0  # m
-    turn_sink: float = 0.0
-    final_length: float = 0.0  # m
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -148,12 +139,11 @@ class LandingGuidance:
         if (self.flare_tau_min <= 0 or self.approach_speed <= 0 or self.flare_height < 0
                 or self.flare_time < 0 or self.flare_ramp < 0 or self.speed_rate < 0
                 or self.flare_rate < 0 or self.stretch_angle < 0 or self.turn_rate <= 0
-                or not 0 <= self.weave_angle < math.pi / 2 or self.turn_done_height < 0
-                or self.turn_sink < 0):
+                or not 0 <= self.weave_angle < math.pi / 2):
             raise ValueError("LandingGuidance: flare_tau_min and approach_speed must be > 0; "
                              "flare_height, flare_time, flare_ramp, speed_rate, flare_rate "
                              "and stretch_angle >= 0; turn_rate > 0; weave_angle in "
-                             "[0, pi/2); turn_done_height and turn_sink >= 0")
+                             "[0, pi/2)")
 
 
 # the guidance of each landing task (tuned on the validation split, see baselines.tune)
@@ -219,25 +209,6 @@ def ned_velocity_batch(x: np.ndarray) -> np.ndarray:
     ve = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
     vd = -sth * u + sph * cth * v + cph * cth * w
     return np.stack([vn, ve, vd], axis=1)
-
-
-def turn_back(bearing: np.ndarray, dist: np.ndarray, psi: np.ndarray,
-              radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(arc (rad), tangent (m)) of the shortest turn to the mark: from heading psi, a
-    circle of the given radius to the side of the mark, then the straight tangent from
-    it to the mark at ``dist`` on ``bearing`` (all (n,)). A mark inside that circle is
-    taken as reached at the turn's end (tangent 0, the arc to face it)."""
-    side = np.where(_wrap(bearing - psi) >= 0.0, 1.0, -1.0)  # right (+) or left
-    # the mark from the turn's centre, in the frame of the heading (along, right)
-    rel = bearing - psi
-    along = dist * np.cos(rel)
-    right = dist * np.sin(rel) - side * radius
-    d_c = np.hypot(along, right)
-    tangent = np.sqrt(np.maximum(d_c**2 - radius**2, 0.0))
-    # the heading at the tangent point, relative to psi; the arc turned to it
-    final = np.arctan2(right, along) + side * np.arctan2(radius, tangent)
-    arc = np.mod(side * final, 2 * math.pi)
-    return arc, tangent
 
 
 class StateEstimator:
@@ -880,20 +851,10 @@ class LQRController:
             back = np.abs(_wrap(bearing - x[:, S.PSI]))
             # (half of it lost: the turn still closes on the mark); once ended, a stretch
             # restarts only on the bearing and clearly short of the reach
-            done = np.ones(self._n, dtype=np.bool_)
-            if g.turn_sink > 0 or g.turn_done_height > 0 or g.final_length > 0:
-                arc, tangent = turn_back(bearing, dist, x[:, S.PSI], v / g.turn_rate)
-                lost = max(g.turn_sink, 1.0) * sink * arc / g.turn_rate
-                done = (h - lost > g.turn_done_height) & (tangent > g.final_length)
-            if g.turn_sink > 0:
-                h_turn = h_energy - g.flare_height - lost
-                after = (tangent - g.aim_short) / np.maximum(h_turn, 1.0)
-            else:
-                h_turn = h_energy - g.flare_height - 0.5 * sink * back / g.turn_rate
-                after = (dist - g.aim_short) / np.maximum(h_turn, 1.0)
+            h_turn = h_energy - g.flare_height - 0.5 * sink * back / g.turn_rate
+            after = (dist - g.aim_short) / np.maximum(h_turn, 1.0)
             again = (ratio <= reach - 0.2) & (back < 10 * _DEG)
-            stretch = ((h > g.stretch_floor) & done & (after <= reach)
-                       & (self._stretching | again))
+            stretch = (h > g.stretch_floor) & (after <= reach) & (self._stretching | again)
             self._stretching = stretch
             # the stretching leg is stretch_angle off the bearing to the mark
             want = bearing + np.where(stretch, self._plan_side * g.stretch_angle, 0.0)

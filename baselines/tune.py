@@ -69,8 +69,6 @@ SPACES: dict[str, dict[str, tuple[float, float]]] = {
         "flare_tau_min": (0.5, 3.0),
         "weave_angle": (0.0, 35 * _DEG), "weave_floor": (20.0, 150.0),
         "weave_margin": (-0.2, 0.3),
-        "turn_sink": (1.0, 2.2), "turn_done_height": (0.0, 120.0),
-        "final_length": (0.0, 300.0),
     },
 }
 
