@@ -313,10 +313,10 @@ class StateEstimator:
         f = np.zeros((len(flat), N_EKF))
         f[:, :13] = derivatives(flat[:, :13], uu, self.params, wind=self._wind(flat))
         g = self.measure(flat, uu)
-        f = f.reshape(m, 2, N_EKF, N_EKF)
-        g = g.reshape(m, 2, N_EKF, N_Z)
-        jf = ((f[:, 0] - f[:, 1]) / (2 * h[:, :, None])).transpose(0, 2, 1)
-        jg = ((g[:, 0] - g[:, 1]) / (2 * h[:, :, None])).transpose(0, 2, 1)
+        f4 = f.reshape(m, 2, N_EKF, N_EKF)
+        g4 = g.reshape(m, 2, N_EKF, N_Z)
+        jf = ((f4[:, 0] - f4[:, 1]) / (2 * h[:, :, None])).transpose(0, 2, 1)
+        jg = ((g4[:, 0] - g4[:, 1]) / (2 * h[:, :, None])).transpose(0, 2, 1)
         return jf, jg
 
     def step(self, rows: np.ndarray, z: np.ndarray, u: np.ndarray,
@@ -377,7 +377,8 @@ def ekf_predict_update(x: np.ndarray, P: np.ndarray, phi: np.ndarray, Q: np.ndar
         )
     x_out = np.empty_like(x, dtype=np.float64)
     p_out = np.empty_like(P, dtype=np.float64)
-    _ekf_rows(*(np.ascontiguousarray(a, dtype=np.float64) for a in (x, P, phi, Q, z, hx, H, r)),
+    args = [np.ascontiguousarray(a, dtype=np.float64) for a in (x, P, phi, Q, z, hx, H, r)]
+    _ekf_rows(args[0], args[1], args[2], args[3], args[4], args[5], args[6], args[7],
               x_out, p_out)
     return x_out, p_out
 
@@ -781,7 +782,8 @@ class LQRController:
             approach, slope, y_path, psi_ref = self._glide_plan(x, to_go, h, feat, sink)
         else:
             psi_ref = zero
-            approach, slope, y_path = np.full(n, g.approach_speed), math.tan(GLIDE), zero
+            approach, y_path = np.full(n, g.approach_speed), zero
+            slope = np.full(n, math.tan(GLIDE))
         if g.speed_rate > 0:
             # from the airspeed at the start towards the approach speed, rate-limited
             new = ~self._speed_started
