@@ -1,18 +1,21 @@
 """Optuna studies of PPO's hyperparameters per task, on the validation split, with pruning.
 
     python -m agents.tune --task Stabilize --trials 12 --steps 400000 --chunks 4 \\
-        [--seed 0] [--cases 30] [--out runs/tune] [--workers 1 | --address ray://...]
+        [--seed 0] [--cases 30] [--out runs/tune] [--workers 1 | --address ray://...] \\
+        [--reward speed=0.05:1.0 ...] [--shipped-first]
 
 Each trial samples a configuration (learning rate, epochs, gamma, lambda, clip range,
-entropy coefficient, initial log std, network width) around the task's shipped config
-(:data:`agents.config.CONFIGS`), trains it for ``--steps`` environment steps in
-``--chunks`` legs (:func:`agents.ppo.train`, resumed between legs) and after each leg
-scores the policy on ``--cases`` cases of the v1 validation split at light and moderate
-turbulence (batched; the test split is never flown): the mean success, plus on the landing
-tasks a hundredth of the touchdowns' partial credit (:func:`validation_score`). The score
-is reported to Optuna's median pruner, which stops trials below the median of the earlier
-ones at the same leg.
-TPE sampler, seeded. With ``--workers`` > 1 or ``--address``, trials run in parallel as
+entropy coefficient, initial log std, network width; with ``--reward TERM=LO:HI`` also
+the weights of those reward terms, log-uniform, the env option ``reward_weights``) around
+the task's shipped config (:data:`agents.config.CONFIGS`), trains it for ``--steps``
+environment steps in ``--chunks`` legs (:func:`agents.ppo.train`, resumed between legs)
+and after each leg scores the policy on ``--cases`` cases of the v1 validation split at
+light and moderate turbulence (batched; the test split is never flown): the mean
+success, plus on the landing tasks a hundredth of the touchdowns' partial credit
+(:func:`validation_score`). The score is reported to Optuna's median pruner, which stops
+trials below the median of the earlier ones at the same leg.
+``--shipped-first`` flies the shipped config as trial 0, the study's own baseline at its
+seed. TPE sampler, seeded. With ``--workers`` > 1 or ``--address``, trials run in parallel as
 Ray tasks (an embedded instance, or a cluster) sharing one Optuna study in the driver.
 
 Writes (each trial's run folder ``OUT/<task>/trial_<n>/`` is removed at the end unless
@@ -43,10 +46,43 @@ from .config import CONFIGS, PPOConfig
 LEVELS = ("light", "moderate")
 
 
-def sample(trial: Any, base: PPOConfig) -> dict[str, Any]:
-    """A configuration's changes from ``base``: Optuna's suggestions."""
+def parse_reward(task: str, specs: list[str]) -> dict[str, tuple[float, float]]:
+    """``--reward`` arguments (``TERM=LO:HI``, 0 < LO < HI) as {term: (lo, hi)}, the
+    terms checked against the task's reward terms."""
+    from alsr_gym.envs.tasks import TASKS
+
+    names = TASKS[task].term_names
+    out: dict[str, tuple[float, float]] = {}
+    for spec in specs:
+        name, _, rng = spec.partition("=")
+        lo_s, _, hi_s = rng.partition(":")
+        try:
+            lo, hi = float(lo_s), float(hi_s)
+        except ValueError:
+            raise ValueError(f"--reward {spec!r}: write TERM=LO:HI, e.g. speed=0.05:1.0") from None
+        if name not in names:
+            raise ValueError(f"--reward {spec!r}: {task} has no reward term {name!r}; its "
+                             f"terms are {list(names)}")
+        if name in out:
+            raise ValueError(f"--reward names {name!r} twice")
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+            raise ValueError(f"--reward {spec!r}: the range must be finite with 0 < LO < HI")
+        out[name] = (lo, hi)
+    return out
+
+
+def sample(trial: Any, base: PPOConfig,
+           reward: dict[str, tuple[float, float]] | None = None) -> dict[str, Any]:
+    """A configuration's changes from ``base``: Optuna's suggestions (and, with
+    ``reward``, those terms' weights in the env's ``reward_weights``)."""
     width = trial.suggest_categorical("width", [64, 128, 256])
-    return {
+    changes: dict[str, Any] = {}
+    if reward:
+        weights = dict(base.env_kwargs.get("reward_weights", {}))
+        weights.update({name: trial.suggest_float(f"reward_{name}", lo, hi, log=True)
+                        for name, (lo, hi) in reward.items()})
+        changes["env_kwargs"] = {**base.env_kwargs, "reward_weights": weights}
+    return changes | {
         "learning_rate": trial.suggest_float("learning_rate", 5e-5, 1e-3, log=True),
         "n_epochs": trial.suggest_int("n_epochs", 3, 15),
         "gamma": trial.suggest_categorical("gamma", sorted({base.gamma, 0.99, 0.995, 0.999})),
@@ -99,8 +135,26 @@ def _remote_trial(config: PPOConfig, seed: int, folder: str, steps: int, chunks:
     return run_trial(config, seed, folder, steps, chunks, cases)
 
 
+def shipped_params(base: PPOConfig, reward: dict[str, tuple[float, float]] | None = None
+                   ) -> dict[str, Any]:
+    """``base``'s own values of the study's parameters (the trial that replays it); a
+    reward term the config leaves at its default is given the task's default weight."""
+    from alsr_gym.envs.tasks import TASKS
+
+    spec = TASKS[base.task]
+    weights = dict(zip(spec.term_names, spec.weights, strict=True))
+    weights.update(base.env_kwargs.get("reward_weights", {}))
+    return {"width": base.net_arch[0], "learning_rate": base.learning_rate,
+            "n_epochs": base.n_epochs, "gamma": base.gamma, "gae_lambda": base.gae_lambda,
+            "clip_range": base.clip_range, "ent_coef": base.ent_coef,
+            "log_std_init": base.log_std_init,
+            **{f"reward_{name}": weights[name] for name in (reward or {})}}
+
+
 def study(task: str, trials: int, steps: int, chunks: int, cases: int, seed: int, out: Path,
-          workers: int, address: str | None) -> Any:
+          workers: int, address: str | None,
+          reward: dict[str, tuple[float, float]] | None = None,
+          shipped_first: bool = False) -> Any:
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -110,12 +164,14 @@ def study(task: str, trials: int, steps: int, chunks: int, cases: int, seed: int
         sampler=optuna.samplers.TPESampler(seed=seed, n_startup_trials=min(5, trials)),
         pruner=optuna.pruners.MedianPruner(n_startup_trials=3, n_warmup_steps=0),
     )
+    if shipped_first:  # the shipped config as trial 0, the study's own baseline
+        st.enqueue_trial(shipped_params(base, reward))
     # a short leg's evaluations come more often than the config's
     eval_freq = max(1, steps // chunks)
     t0 = time.perf_counter()
 
     def config_of(trial: Any) -> PPOConfig:
-        return dataclasses.replace(base, **sample(trial, base), total_timesteps=steps,
+        return dataclasses.replace(base, **sample(trial, base, reward), total_timesteps=steps,
                                    eval_freq=eval_freq, eval_cases=min(cases, base.eval_cases))
 
     finished = [0]
@@ -196,7 +252,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--address", default=None, help="an existing Ray cluster")
     p.add_argument("--keep-trials", action="store_true",
                    help="keep each trial's run folder (default: removed once scored)")
+    p.add_argument("--reward", nargs="+", default=[], metavar="TERM=LO:HI",
+                   help="also tune these reward terms' weights (log-uniform in [LO, HI])")
+    p.add_argument("--shipped-first", action="store_true",
+                   help="fly the task's shipped config as trial 0 (the study's baseline)")
     args = p.parse_args(argv)
+    try:
+        reward = parse_reward(args.task, args.reward)
+    except ValueError as err:
+        p.error(str(err))
     if args.trials < 1 or args.steps < 1 or not 1 <= args.chunks <= args.steps:
         p.error("--trials and --steps must be >= 1, --chunks in [1, --steps]")
     if not 1 <= args.cases <= 1000 or args.workers < 1:
@@ -209,7 +273,7 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     st = study(args.task, args.trials, args.steps, args.chunks, args.cases, args.seed, out,
-               args.workers, args.address)
+               args.workers, args.address, reward, args.shipped_first)
     wall = time.perf_counter() - t0
     complete = [t for t in st.trials if t.value is not None]
     if not complete:
@@ -219,7 +283,7 @@ def main(argv: list[str] | None = None) -> int:
     base = CONFIGS[args.task]
 
     # the best trial's parameters replayed through sample()
-    changes = sample(optuna.trial.FixedTrial(best.params), base)
+    changes = sample(optuna.trial.FixedTrial(best.params), base, reward)
     best_cfg = dataclasses.replace(base, **changes, version=f"{base.version}-tuned")
     command = "python -m agents.tune " + " ".join(argv if argv is not None else sys.argv[1:])
     record = {
@@ -227,6 +291,8 @@ def main(argv: list[str] | None = None) -> int:
         "budget": {"trials": args.trials, "steps_per_trial": args.steps, "legs": args.chunks,
                    "validation_cases_per_level": args.cases, "levels": list(LEVELS),
                    "sampler": "TPE", "pruner": "median", "seed": args.seed,
+                   "reward_weights": {k: list(v) for k, v in reward.items()},
+                   "shipped_first": args.shipped_first,
                    "objective": ("mean success + 0.01 x touchdown partial credit"
                                  if args.task in TOUCHDOWN_TASKS else "mean success")},
         "best": {"trial": best.number, "validation_success": best.value,

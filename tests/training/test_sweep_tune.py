@@ -113,3 +113,43 @@ def test_tune_scores_landing_touchdowns_with_partial_credit(
     # a task without a touchdown has no touchdown credit: asked for one, it is an error
     with pytest.raises(ValueError, match="no touchdown"):
         evaluation.touchdown_credit("Recovery", episodes)
+
+
+def test_tune_reward_weights_join_the_space() -> None:
+    """``--reward TERM=LO:HI`` adds those terms' weights to a trial's env options (the
+    other options kept) and refuses unknown terms, inverted or open ranges, repeats."""
+    optuna = pytest.importorskip("optuna")
+    from agents import tune
+
+    reward = tune.parse_reward("Recovery", ["speed=0.05:1.0"])
+    assert reward == {"speed": (0.05, 1.0)}
+    params = {"width": 64, "learning_rate": 1e-4, "n_epochs": 5, "gamma": 0.99,
+              "gae_lambda": 0.95, "clip_range": 0.2, "ent_coef": 1e-4, "log_std_init": -1.0,
+              "reward_speed": 0.3}
+    base = CONFIGS["Recovery"]
+    changes = tune.sample(optuna.trial.FixedTrial(params), base, reward)
+    assert changes["env_kwargs"] == {**base.env_kwargs, "reward_weights": {"speed": 0.3}}
+    assert "env_kwargs" not in tune.sample(optuna.trial.FixedTrial(params), base)
+    cfg = dataclasses.replace(base, **changes)  # a valid config for the env
+    assert cfg.env_kwargs["reward_weights"]["speed"] == 0.3
+    for bad, match in ((["bogus=0.1:1"], "no reward term"), (["speed=1:0.1"], "0 < LO < HI"),
+                       (["speed=0:1"], "0 < LO < HI"), (["speed"], "TERM=LO:HI"),
+                       (["speed=0.1:1", "speed=0.2:1"], "twice")):
+        with pytest.raises(ValueError, match=match):
+            tune.parse_reward("Recovery", bad)
+
+
+def test_tune_shipped_first_replays_the_shipped_config() -> None:
+    """The trial ``--shipped-first`` enqueues, replayed through ``sample``, is the task's
+    shipped config again (its reward weight the task's default where it sets none)."""
+    optuna = pytest.importorskip("optuna")
+    from agents import tune
+
+    base = CONFIGS["Recovery"]
+    reward = {"speed": (0.05, 1.0)}
+    params = tune.shipped_params(base, reward)
+    assert params["reward_speed"] == 0.1  # Recovery's speed term weighs 0.1
+    replay = dataclasses.replace(base, **tune.sample(optuna.trial.FixedTrial(params), base,
+                                                     reward))
+    assert replay.env_kwargs == {**base.env_kwargs, "reward_weights": {"speed": 0.1}}
+    assert dataclasses.replace(replay, env_kwargs=base.env_kwargs) == base
