@@ -284,8 +284,8 @@ def plots(
         present = [k for k, c in made.items() if c is not None]
         cases = evaluation_set(task, "moderate", 3, "v0" if split is None else "v1", split)
         fig, axes = plt.subplots(3, len(cases), figsize=(5 * len(cases), 7.5), squeeze=False)
-        env = gym.make(env_id(task, version),
-                       **({} if preset_name is None else {"preset": preset_name}))
+        env = (gym.make(env_id(task, version)) if preset_name is None
+               else gym.make(env_id(task, version), preset=preset_name))
         for kind in present:
             ctrl = first(made[kind])
             for c, (seed, opts) in enumerate(cases):

@@ -38,7 +38,7 @@ def make_vec_env(config: PPOConfig, seed: int, n_envs: int | None = None) -> Any
     if config.residual:
         from .residual import ResidualLQRVecEnv
 
-        venv = ResidualLQRVecEnv(venv, config.residual_scale)
+        return ResidualLQRVecEnv(venv, config.residual_scale)
     return venv
 
 

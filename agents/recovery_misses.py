@@ -75,7 +75,7 @@ class _Recorder:
         assert self._x is not None, "update_info first"
         self.states.append(self._x)
         self.speeds.append(self.scaling.decode(obs)[0][:, 0])
-        return self.policy.predict(obs, state, episode_start, deterministic)  # type: ignore[no-any-return]
+        return self.policy.predict(obs, state, episode_start, deterministic)
 
 
 def level_misses(policy: Any, level: str, cases: int) -> list[tuple[int, str, list[str], float]]:

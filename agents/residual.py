@@ -36,10 +36,10 @@ class ResidualLQRVecEnv(VecEnvWrapper):
         self._start = np.ones(venv.num_envs, dtype=np.bool_)
 
     def reset(self) -> np.ndarray:
-        obs = self.venv.reset()
+        obs = np.asarray(self.venv.reset())  # the batched core's: one array
         self.base.reset()
         self._start[:] = True
-        self._obs = np.asarray(obs)
+        self._obs = obs
         return obs
 
     def env_method(
