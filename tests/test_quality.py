@@ -1,4 +1,5 @@
-"""Lint and type checks run by the test command (ruff on the repo, mypy on alsr_gym/)."""
+"""Lint and type checks run by the test command (ruff on the repo, mypy on alsr_gym/,
+baselines/ and agents/)."""
 
 import shutil
 import subprocess
