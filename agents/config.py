@@ -190,9 +190,15 @@ CONFIGS: dict[str, PPOConfig] = {
         "Stabilize", version="v3", total_timesteps=3_000_000, eval_cases=50,
         env_kwargs={"turbulence": "random"}, **TUNED
     ),
+    # v4: the best of the second study, which tuned the reward's speed weight too
+    # (results/tune/reward/recovery/: trial 12, 1.00 validation success at 2 M steps)
     "Recovery": PPOConfig(
-        "Recovery", version="v3", total_timesteps=4_000_000, eval_cases=50,
-        env_kwargs={"turbulence": "random"}, **TUNED
+        "Recovery", version="v4", total_timesteps=4_000_000, eval_cases=50,
+        n_epochs=9, learning_rate=0.0002852345056483627, gamma=0.995,
+        gae_lambda=0.9891102804758637, clip_range=0.28583121470231837,
+        ent_coef=4.758416920490224e-06, log_std_init=-1.2155934544837863,
+        net_arch=(256, 256),
+        env_kwargs={"turbulence": "random", "reward_weights": {"speed": 0.2256307212419938}},
     ),
     # long horizon (gamma 0.999, lambda 0.98, 1024-step rollouts) with the graded
     # touchdown score; gamma 0.995 learned to fly but never to land. v3: 12 M steps with
