@@ -141,15 +141,18 @@ def test_tune_reward_weights_join_the_space() -> None:
 
 def test_tune_shipped_first_replays_the_shipped_config() -> None:
     """The trial ``--shipped-first`` enqueues, replayed through ``sample``, is the task's
-    shipped config again (its reward weight the task's default where it sets none)."""
+    shipped config again; a reward term the config leaves unset gets the task's default
+    weight."""
     optuna = pytest.importorskip("optuna")
     from agents import tune
 
-    base = CONFIGS["Recovery"]
     reward = {"speed": (0.05, 1.0)}
-    params = tune.shipped_params(base, reward)
-    assert params["reward_speed"] == 0.1  # Recovery's speed term weighs 0.1
-    replay = dataclasses.replace(base, **tune.sample(optuna.trial.FixedTrial(params), base,
-                                                     reward))
-    assert replay.env_kwargs == {**base.env_kwargs, "reward_weights": {"speed": 0.1}}
-    assert dataclasses.replace(replay, env_kwargs=base.env_kwargs) == base
+    unset = dataclasses.replace(CONFIGS["Recovery"], env_kwargs={"turbulence": "random"})
+    assert tune.shipped_params(unset, reward)["reward_speed"] == 0.1  # Recovery's default
+    for base in (unset, CONFIGS["Recovery"]):
+        params = tune.shipped_params(base, reward)
+        replay = dataclasses.replace(base, **tune.sample(optuna.trial.FixedTrial(params),
+                                                         base, reward))
+        weights = base.env_kwargs.get("reward_weights", {"speed": 0.1})
+        assert replay.env_kwargs == {**base.env_kwargs, "reward_weights": weights}
+        assert dataclasses.replace(replay, env_kwargs=base.env_kwargs) == base
