@@ -183,7 +183,7 @@ TUNED: dict[str, Any] = {
 # v2: the v1 envs, best-model selection on 50 cases of the v1 validation split (v1 of
 # Landing and v0 of the others selected on 20 cases of the scored v0 set); v3: Stabilize
 # and Recovery with the tuned hyperparameters, Landing with the start curriculum and twice
-# the steps
+# the steps; v4: Recovery with the second study's hyperparameters and speed weight
 CONFIGS: dict[str, PPOConfig] = {
     # v3: the tuned hyperparameters (TUNED)
     "Stabilize": PPOConfig(
