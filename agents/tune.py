@@ -141,8 +141,7 @@ def shipped_params(base: PPOConfig, reward: dict[str, tuple[float, float]] | Non
     reward term the config leaves at its default is given the task's default weight."""
     from alsr_gym.envs.tasks import TASKS
 
-    spec = TASKS[base.task]
-    weights = dict(zip(spec.term_names, spec.weights, strict=True))
+    weights = TASKS[base.task].default_weights
     weights.update(base.env_kwargs.get("reward_weights", {}))
     return {"width": base.net_arch[0], "learning_rate": base.learning_rate,
             "n_epochs": base.n_epochs, "gamma": base.gamma, "gae_lambda": base.gae_lambda,

@@ -311,7 +311,7 @@ def _rst_table(rows: list[tuple[str, ...]], head: tuple[str, ...]) -> str:
 
 def task_doc(unit: TaskUnit, version: str = "v1") -> str:
     """The env docstring of a task, generated from its unit (and the common sections)."""
-    w = dict(zip(unit.term_names, unit.weights, strict=True))
+    w = unit.default_weights
     terms = _rst_table([(n, f"{w[n]:g}") for n in unit.term_names], ("term", "weight"))
     f0 = N_OBS - len(unit.features)
     feats = _rst_table(

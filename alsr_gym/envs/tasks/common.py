@@ -86,6 +86,11 @@ class TaskUnit:
         """The reward terms' names in index order (``info["reward_terms"]`` keys)."""
         return tuple(t.name.lower() for t in self.terms)
 
+    @property
+    def default_weights(self) -> dict[str, float]:
+        """The reward terms' default weights by name (what ``reward_weights`` overrides)."""
+        return dict(zip(self.term_names, self.weights, strict=True))
+
     def env_id(self, version: str) -> str:
         return f"ALSR/{self.name}-{version}"
 
