@@ -1,9 +1,10 @@
 """The shipped PPO configurations as an rl-zoo3 hyperparameter file.
 
-    python -m agents.zoo [--out agents/hyperparams/ppo.yml] [--tuned runs/tune]
+    python -m agents.zoo [--out agents/hyperparams/ppo.yml] [--tuned runs/tune [...]]
 
 Writes one entry per v1 env id from :data:`agents.config.CONFIGS` (or, with ``--tuned``,
-from each task's ``best_config.json`` of :mod:`agents.tune` where there is one), so that
+from each task's ``best_config.json`` of :mod:`agents.tune` where there is one; of
+several folders the later's study of a task wins), so that
 
     python -m rl_zoo3.train --algo ppo --env ALSR/Recovery-v1 --gym-packages alsr_gym \\
         --conf-file agents/hyperparams/ppo.yml
@@ -68,11 +69,16 @@ def render(configs: dict[str, PPOConfig]) -> str:
     return "\n".join(lines)
 
 
-def configs_from(tuned: Path | None) -> dict[str, PPOConfig]:
+def configs_from(tuned: Path | list[Path] | None) -> dict[str, PPOConfig]:
+    """:data:`CONFIGS` with each task's best tuned config from the ``tuned`` folders
+    (``<folder>/<task>/best_config.json``; a later folder's wins)."""
     out = dict(CONFIGS)
-    if tuned is not None:
+    folders = [] if tuned is None else [tuned] if isinstance(tuned, Path) else tuned
+    for folder in folders:
+        if not folder.is_dir():
+            raise FileNotFoundError(f"--tuned {folder}: no such folder")
         for task in CONFIGS:
-            path = tuned / task.lower() / "best_config.json"
+            path = folder / task.lower() / "best_config.json"
             if path.exists():
                 out[task] = PPOConfig.from_dict(json.loads(path.read_text()))
     return out
@@ -81,11 +87,17 @@ def configs_from(tuned: Path | None) -> dict[str, PPOConfig]:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="agents.zoo", description=__doc__.splitlines()[0])
     p.add_argument("--out", default=str(DEFAULT))
-    p.add_argument("--tuned", default=None, help="an agents.tune output folder")
+    p.add_argument("--tuned", nargs="+", default=None, metavar="FOLDER",
+                   help="agents.tune output folders (a later one's task wins)")
     args = p.parse_args(argv)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(render(configs_from(Path(args.tuned) if args.tuned else None)))
+    tuned = [Path(t) for t in args.tuned] if args.tuned else None
+    try:
+        configs = configs_from(tuned)
+    except FileNotFoundError as e:
+        p.error(str(e))
+    out.write_text(render(configs))
     print(f"wrote {out}")
     return 0
 

@@ -42,23 +42,24 @@ ALSR/Landing-v1:
     turbulence: "random"
 
 ALSR/Recovery-v1:
-  # PPOConfig Recovery v2-tuned
+  # PPOConfig Recovery v3-tuned
   policy: 'MlpPolicy'
   normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.995}"
   n_envs: 64
   n_timesteps: !!float 4e+06
   n_steps: 256
   batch_size: 4096
-  n_epochs: 15
-  learning_rate: !!float 0.0001860388856574011
+  n_epochs: 9
+  learning_rate: !!float 0.0002852345056483627
   gamma: 0.995
-  gae_lambda: 0.9587797492918859
-  clip_range: 0.1506583205079564
-  ent_coef: 7.332348382056165e-05
+  gae_lambda: 0.9891102804758637
+  clip_range: 0.28583121470231837
+  ent_coef: 4.758416920490224e-06
   vf_coef: 0.5
   max_grad_norm: 0.5
-  policy_kwargs: "dict(net_arch=[256, 256], log_std_init=-2.388936019995993)"
+  policy_kwargs: "dict(net_arch=[256, 256], log_std_init=-1.2155934544837863)"
   env_kwargs:
+    reward_weights: {"speed": 0.2256307212419938}
     turbulence: "random"
 
 ALSR/Stabilize-v1:

@@ -65,6 +65,22 @@ def test_zoo_file_is_the_configs() -> None:
         assert f"net_arch={list(cfg.net_arch)}" in e["policy_kwargs"]
 
 
+def test_tuned_zoo_file_is_the_studies_best(tmp_path: Path) -> None:
+    """The tuned rl-zoo3 file is every shipped study's best (the second Recovery study
+    over the first), and of several folders the later one's task wins."""
+    root = Path(__file__).resolve().parents[2]
+    studies = [root / "results/tune", root / "results/tune/reward"]
+    tuned = zoo.configs_from(studies)
+    second = json.loads((studies[1] / "recovery/best_config.json").read_text())
+    assert tuned["Recovery"].to_dict() == second
+    assert tuned["Recovery"] != zoo.configs_from(studies[:1])["Recovery"]
+    assert (root / "agents/hyperparams/ppo_tuned.yml").read_text() == zoo.render(tuned), (
+        "agents/hyperparams/ppo_tuned.yml is stale: run python -m agents.zoo --out "
+        "agents/hyperparams/ppo_tuned.yml --tuned results/tune results/tune/reward")
+    with pytest.raises(FileNotFoundError, match="no such folder"):
+        zoo.configs_from([tmp_path / "absent"])
+
+
 def test_tune_study_writes_its_budget_and_best(tmp_path: Path) -> None:
     pytest.importorskip("optuna")
     from agents import tune
