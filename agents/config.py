@@ -44,6 +44,9 @@ class PPOConfig:
     # total_timesteps the starts' distance from the mark grows from a quarter of the
     # task's to all of it (0: the task's own starts throughout)
     start_curriculum: float = 0.0
+    # the policy's input: the last obs_history observations, oldest first (SB3's
+    # VecFrameStack; zeros before an episode's first step); 1: the current one alone
+    obs_history: int = 1
     env_kwargs: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -154,6 +157,7 @@ _INT_RANGES = (
     ("total_timesteps", 1, 10**12),
     ("eval_freq", 1, 10**12),
     ("eval_cases", 1, 1000),  # the size of the fixed evaluation sets
+    ("obs_history", 1, 64),
 )
 # (name, low, high, low excluded): real-valued fields
 _FLOAT_RANGES = (

@@ -31,15 +31,46 @@ from .config import PPOConfig
 
 
 def make_vec_env(config: PPOConfig, seed: int, n_envs: int | None = None) -> Any:
-    """The batched SB3 VecEnv of a task (residual-LQR wrapped if the config says so)."""
+    """The batched SB3 VecEnv of a task (residual-LQR wrapped if the config says so, its
+    observations stacked if ``config.obs_history`` > 1)."""
     from alsr_gym.envs.sb3 import AutogyroSB3VecEnv
 
-    venv = AutogyroSB3VecEnv(config.task, n_envs or config.n_envs, seed=seed, **config.env_kwargs)
+    venv: Any = AutogyroSB3VecEnv(config.task, n_envs or config.n_envs, seed=seed,
+                                  **config.env_kwargs)
     if config.residual:
         from .residual import ResidualLQRVecEnv
 
-        return ResidualLQRVecEnv(venv, config.residual_scale)
+        venv = ResidualLQRVecEnv(venv, config.residual_scale)
+    if config.obs_history > 1:
+        from stable_baselines3.common.vec_env import VecFrameStack
+
+        venv = VecFrameStack(venv, config.obs_history)
     return venv
+
+
+class ObsHistory:
+    """The last ``k`` observations of each row, oldest first, as SB3's ``VecFrameStack``
+    stacks them: an episode's first step sees zeros before its observation."""
+
+    def __init__(self, k: int) -> None:
+        self.k = int(k)
+        self.stack: np.ndarray | None = None
+
+    def reset(self) -> None:
+        self.stack = None
+
+    def __call__(self, obs: np.ndarray, episode_start: Any) -> np.ndarray:
+        obs = np.asarray(obs, dtype=np.float64)
+        n, d = obs.shape
+        start = (np.ones(n, dtype=bool) if episode_start is None
+                 else np.asarray(episode_start, dtype=bool).reshape(n))
+        if self.stack is None or self.stack.shape != (n, d * self.k):
+            self.stack = np.zeros((n, d * self.k))
+            start = np.ones(n, dtype=bool)
+        self.stack[:, :-d] = self.stack[:, d:].copy()
+        self.stack[start, :-d] = 0.0
+        self.stack[:, -d:] = obs
+        return self.stack.copy()
 
 
 class PPOPolicy:
@@ -56,8 +87,10 @@ class PPOPolicy:
         residual_scale: float | None = None,
         task: str | None = None,
         base_preset: str = "alsr_av",
+        obs_history: int = 1,
     ) -> None:
         self.model = model
+        self.history = ObsHistory(obs_history) if obs_history > 1 else None
         self.mean = np.asarray(obs_rms.mean)
         self.std = np.sqrt(np.asarray(obs_rms.var) + epsilon)
         self.clip = clip_obs
@@ -75,6 +108,8 @@ class PPOPolicy:
     def reset(self) -> None:
         if self.base is not None:
             self.base.reset()
+        if self.history is not None:
+            self.history.reset()
 
     def predict(
         self,
@@ -83,7 +118,10 @@ class PPOPolicy:
         episode_start: Any = None,
         deterministic: bool = True,
     ) -> tuple[np.ndarray, Any]:
-        o = np.clip((np.asarray(obs) - self.mean) / self.std, -self.clip, self.clip)
+        x = np.asarray(obs)
+        if self.history is not None:  # the stacked input the policy was trained on
+            x = self.history(x, episode_start)
+        o = np.clip((x - self.mean) / self.std, -self.clip, self.clip)
         a, _ = self.model.predict(o.astype(np.float32), deterministic=deterministic)
         if self.base is not None:
             base, _ = self.base.predict(obs, None, episode_start)
@@ -145,7 +183,8 @@ class PPOPolicy:
         policy.set_training_mode(False)
         rms = _Stats(norm["obs_rms"]["mean"], norm["obs_rms"]["var"])
         scale = cfg.residual_scale if cfg.residual else None
-        return cls(policy, rms, norm["clip_obs"], norm["epsilon"], scale, cfg.task, base_preset)
+        return cls(policy, rms, norm["clip_obs"], norm["epsilon"], scale, cfg.task, base_preset,
+                   cfg.obs_history)
 
 
 @dataclass(frozen=True)
@@ -161,7 +200,8 @@ MAX_SEED = 2**31 - 4096  # env i of a run is seeded seed + i
 RUN_ITEMS = ("config.json", "learning_curve.csv", "model", "best", "checkpoints", "tb")
 
 # a resumed run must keep what defines the network, its inputs and outputs
-_SAME_ON_RESUME = ("task", "net_arch", "residual", "residual_scale", "env_kwargs")
+_SAME_ON_RESUME = ("task", "net_arch", "residual", "residual_scale", "obs_history",
+                   "env_kwargs")
 
 
 def prepare_out(out: Path, resume: Path | None, overwrite: bool) -> None:
@@ -312,6 +352,7 @@ def train(
                 venv.epsilon,
                 config.residual_scale if config.residual else None,
                 config.task,
+                obs_history=config.obs_history,
             )
             # v1: the validation split (the test split is the final report's alone)
             res = evaluate_batch(

@@ -31,8 +31,9 @@ def spaces(config: PPOConfig) -> tuple[Any, Any]:
 
     opts = make_options(config.task, {k: v for k, v in config.env_kwargs.items()})
     k = len(opts.control_indices)
+    n_obs = N_OBS * config.obs_history  # the stacked observations (agents.ppo)
     return (
-        gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (N_OBS,), np.float64),
+        gym.spaces.Box(-OBS_CLIP, OBS_CLIP, (n_obs,), np.float64),
         gym.spaces.Box(-1.0, 1.0, (k,), np.float32),
     )
 

@@ -52,6 +52,8 @@ def entry(cfg: PPOConfig) -> list[str]:
         f"  max_grad_norm: {cfg.max_grad_norm!r}",
         f"  policy_kwargs: \"dict(net_arch=[{net}], log_std_init={cfg.log_std_init!r})\"",
     ]
+    if cfg.obs_history > 1:
+        lines.append(f"  frame_stack: {cfg.obs_history}")
     if cfg.start_curriculum > 0:
         lines.insert(2, "  # its start curriculum (agents.curriculum) is train.py's: rl-zoo3 "
                         "trains on the task's own starts")

@@ -89,3 +89,37 @@ def test_fixed_seed_reproduces_the_run(tmp_path: Path) -> None:
     pb = checkpoint.read(tmp_path / "b" / "model").arrays["policy.npz"]
     assert pa.keys() == pb.keys()
     assert all(np.array_equal(pa[k], pb[k]) for k in pa)
+
+
+@pytest.mark.training
+def test_obs_history_matches_the_training_stack(tmp_path: Path) -> None:
+    """With ``obs_history`` = k the policy's history is SB3's VecFrameStack row for row
+    through episode ends, a run saves and reloads with the stacked input, and the loaded
+    policy acts on the stack (not on the current observation alone)."""
+    from agents.ppo import ObsHistory, make_vec_env
+
+    cfg = dataclasses.replace(CONFIGS["Landing"], obs_history=3, n_envs=4, n_steps=64,
+                              batch_size=256, n_epochs=1, eval_freq=10**9, eval_cases=1)
+    venv = make_vec_env(cfg, seed=0)
+    hist = ObsHistory(3)
+    stacked = venv.reset()
+    d = stacked.shape[1] // 3
+    assert np.array_equal(hist(stacked[:, -d:], None), stacked)
+    assert not stacked[:, :-d].any()  # zeros before the first observation
+    rng = np.random.default_rng(0)
+    ends = 0
+    for _ in range(600):
+        a = 0.1 * rng.uniform(-1, 1, (4, venv.action_space.shape[0])).astype(np.float32)
+        stacked, _, done, _ = venv.step(a)
+        ends += int(done.sum())
+        assert np.array_equal(hist(stacked[:, -d:], done), stacked)
+    assert ends >= 1  # measured: 3 episode ends in 600 steps
+    train(cfg, seed=0, out=tmp_path, timesteps=256, progress_bar=False)
+    pol = PPOPolicy.load(tmp_path)
+    assert pol.mean.shape == (3 * d,)
+    obs = stacked[:, -d:]
+    a1, _ = pol.predict(obs, None, np.ones(4, dtype=bool))
+    a2, _ = pol.predict(obs, None, np.zeros(4, dtype=bool))  # the same obs, a longer history
+    assert a1.shape == (4, venv.action_space.shape[0]) and not np.array_equal(a1, a2)
+    s = summarize(evaluate_batch(pol, "Landing", "light", 2))
+    assert s.n == 2 and np.isfinite(s.metrics["return"][0])

@@ -65,6 +65,13 @@ def test_zoo_file_is_the_configs() -> None:
         assert f"net_arch={list(cfg.net_arch)}" in e["policy_kwargs"]
 
 
+def test_zoo_entry_stacks_what_the_config_stacks() -> None:
+    """An observation history becomes rl-zoo3's frame_stack (absent at the default 1)."""
+    cfg = CONFIGS["Landing"]
+    assert not any("frame_stack" in line for line in zoo.entry(cfg))
+    assert "  frame_stack: 4" in zoo.entry(dataclasses.replace(cfg, obs_history=4))
+
+
 def test_tuned_zoo_file_is_the_studies_best(tmp_path: Path) -> None:
     """The tuned rl-zoo3 file is every shipped study's best (the second Recovery study
     over the first), and of several folders the later one's task wins."""
@@ -72,7 +79,7 @@ def test_tuned_zoo_file_is_the_studies_best(tmp_path: Path) -> None:
     studies = [root / "results/tune", root / "results/tune/reward"]
     tuned = zoo.configs_from(studies)
     second = json.loads((studies[1] / "recovery/best_config.json").read_text())
-    assert tuned["Recovery"].to_dict() == second
+    assert {k: v for k, v in tuned["Recovery"].to_dict().items() if k in second} == second
     assert tuned["Recovery"] != zoo.configs_from(studies[:1])["Recovery"]
     assert (root / "agents/hyperparams/ppo_tuned.yml").read_text() == zoo.render(tuned), (
         "agents/hyperparams/ppo_tuned.yml is stale: run python -m agents.zoo --out "
