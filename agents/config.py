@@ -187,7 +187,8 @@ TUNED: dict[str, Any] = {
 # v2: the v1 envs, best-model selection on 50 cases of the v1 validation split (v1 of
 # Landing and v0 of the others selected on 20 cases of the scored v0 set); v3: Stabilize
 # and Recovery with the tuned hyperparameters, Landing with the start curriculum and twice
-# the steps; v4: Recovery with the second study's hyperparameters and speed weight
+# the steps; v4: Recovery with the second study's hyperparameters and speed weight,
+# Landing with 30 M steps (the v3 runs continued from their best models)
 CONFIGS: dict[str, PPOConfig] = {
     # v3: the tuned hyperparameters (TUNED)
     "Stabilize": PPOConfig(
@@ -208,10 +209,12 @@ CONFIGS: dict[str, PPOConfig] = {
     # touchdown score; gamma 0.995 learned to fly but never to land. v3: 12 M steps with
     # the start curriculum over the first 3 M (agents.curriculum). Seed 0 with it reached
     # 10 % validation success at 11 M steps; without it, the v2 seed 0 resumed to 12 M
-    # stayed at 0 % (results/curriculum/)
+    # stayed at 0 % (results/curriculum/). v4: 30 M steps, the curriculum over the same
+    # first 3 M; the v3 seeds, still climbing at 12 M, were continued from their best
+    # models (results/ppo/landing/)
     "Landing": PPOConfig(
-        "Landing", version="v3", total_timesteps=12_000_000, gamma=0.999, gae_lambda=0.98,
-        n_steps=1024, batch_size=8192, eval_cases=50, start_curriculum=0.25,
+        "Landing", version="v4", total_timesteps=30_000_000, gamma=0.999, gae_lambda=0.98,
+        n_steps=1024, batch_size=8192, eval_cases=50, start_curriculum=0.1,
         env_kwargs={"turbulence": "random"}
     ),
     # the engine-out landing: Landing's long-horizon settings (a 60 s episode, one

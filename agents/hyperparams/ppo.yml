@@ -21,12 +21,12 @@ ALSR/ForcedLanding-v1:
     turbulence: "random"
 
 ALSR/Landing-v1:
-  # PPOConfig Landing v3
+  # PPOConfig Landing v4
   # its start curriculum (agents.curriculum) is train.py's: rl-zoo3 trains on the task's own starts
   policy: 'MlpPolicy'
   normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.999}"
   n_envs: 64
-  n_timesteps: !!float 1.2e+07
+  n_timesteps: !!float 3e+07
   n_steps: 1024
   batch_size: 8192
   n_epochs: 10
