@@ -341,8 +341,9 @@ def learning_curves(out: Path, tasks: tuple[str, ...], checkpoints: Path) -> Non
         ax.set_xlabel("environment steps")
         ax.set_ylim(-0.05, 1.05)
         ax.grid(alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)  # per panel: the tasks' seed counts differ
     axes[0, 0].set_ylabel("success on the selection cases")
-    axes[0, 0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out / "learning_curves.png", dpi=110)
     plt.close(fig)
