@@ -60,7 +60,11 @@ class ObsHistory:
         self.stack = None
 
     def __call__(self, obs: np.ndarray, episode_start: Any) -> np.ndarray:
+        """The stacks after ``obs`` (rows, or one env's vector), ``episode_start[i]``
+        marking row i's first step."""
         obs = np.asarray(obs, dtype=np.float64)
+        if obs.ndim == 1:  # one env (a gymnasium env's observation)
+            return self(obs[None], episode_start)[0]
         n, d = obs.shape
         start = (np.ones(n, dtype=bool) if episode_start is None
                  else np.asarray(episode_start, dtype=bool).reshape(n))

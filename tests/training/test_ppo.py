@@ -121,5 +121,6 @@ def test_obs_history_matches_the_training_stack(tmp_path: Path) -> None:
     a1, _ = pol.predict(obs, None, np.ones(4, dtype=bool))
     a2, _ = pol.predict(obs, None, np.zeros(4, dtype=bool))  # the same obs, a longer history
     assert a1.shape == (4, venv.action_space.shape[0]) and not np.array_equal(a1, a2)
-    s = summarize(evaluate_batch(pol, "Landing", "light", 2))
-    assert s.n == 2 and np.isfinite(s.metrics["return"][0])
+    batched = evaluate_batch(pol, "Landing", "light", 2)
+    single = evaluate(pol, "Landing", "light", 2)  # one gymnasium env, 1-D observations
+    assert [r["return"] for r in single] == pytest.approx([r["return"] for r in batched])
