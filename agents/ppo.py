@@ -133,6 +133,13 @@ class PPOPolicy:
         return np.asarray(a, dtype=np.float32), state
 
     @classmethod
+    def combine(cls, policies: list[PPOPolicy]) -> SeedBlocks:
+        """One batched controller for several policies of a task (its training seeds):
+        row block r is policy r's (:func:`alsr_gym.evaluation.evaluate_batch`'s
+        ``replicas``), and residual policies share one base controller."""
+        return SeedBlocks(policies)
+
+    @classmethod
     def load(
         cls, folder: str | Path, which: str = "model", base_preset: str = "alsr_av"
     ) -> PPOPolicy:
@@ -189,6 +196,60 @@ class PPOPolicy:
         scale = cfg.residual_scale if cfg.residual else None
         return cls(policy, rms, norm["clip_obs"], norm["epsilon"], scale, cfg.task, base_preset,
                    cfg.obs_history)
+
+
+class SeedBlocks:
+    """Policies flown side by side in one batch, policy r on the r-th block of rows; a
+    residual group steps one base controller (the same design for every seed of a
+    task) for all its rows, so its EKF runs once per step instead of once per seed."""
+
+    batched = True
+
+    def __init__(self, policies: list[PPOPolicy]) -> None:
+        if not policies:
+            raise ValueError("SeedBlocks needs at least one policy")
+        kinds = {(p.residual_scale, p.name, p.base is None) for p in policies}
+        if len(kinds) != 1:
+            raise ValueError(f"SeedBlocks: the policies differ in kind or residual scale "
+                             f"({sorted(map(str, kinds))})")
+        self.policies = list(policies)
+        self.name = policies[0].name
+        self.base = policies[0].base  # None for plain PPO
+        self.scale = policies[0].residual_scale
+
+    def reset(self) -> None:
+        for p in self.policies:
+            if p.history is not None:
+                p.history.reset()
+        if self.base is not None:
+            self.base.reset()
+
+    def predict(
+        self,
+        obs: np.ndarray,
+        state: Any = None,
+        episode_start: Any = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, Any]:
+        obs = np.asarray(obs)
+        n, r = len(obs), len(self.policies)
+        if n % r:
+            raise ValueError(f"SeedBlocks: {n} rows do not split into {r} equal blocks")
+        b = n // r
+        start = None if episode_start is None else np.asarray(episode_start)
+        parts = []
+        for k, p in enumerate(self.policies):
+            x = obs[k * b : (k + 1) * b]
+            if p.history is not None:
+                x = p.history(x, None if start is None else start[k * b : (k + 1) * b])
+            o = np.clip((x - p.mean) / p.std, -p.clip, p.clip)
+            a, _ = p.model.predict(o.astype(np.float32), deterministic=deterministic)
+            parts.append(np.asarray(a))
+        act = np.concatenate(parts)
+        if self.base is not None and self.scale is not None:
+            base, _ = self.base.predict(obs, None, episode_start)
+            act = np.clip(base + self.scale * act, -1.0, 1.0)
+        return np.asarray(act, dtype=np.float32), state
 
 
 @dataclass(frozen=True)

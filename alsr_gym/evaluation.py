@@ -162,11 +162,17 @@ def evaluate_batch(
     set_version: str = EVALUATION_VERSION,
     split: str | None = None,
     max_envs: int | None = None,
+    replicas: int = 1,
 ) -> list[dict[str, Any]]:
     """:func:`evaluate` for a controller that acts on a batch: every case of one or more
     levels flown together on the compiled batch (at most ``max_envs`` at a time; a
     finished slot takes the next case). The results are in case order, level by level,
     and each equals :func:`evaluate`'s for its case (the same reset, the same steps).
+
+    ``replicas`` = R flies the cases R times in one batch, replica after replica (the
+    results too): slot ``r * C + i`` flies case i for replica r (C cases), so a
+    controller that combines R controllers (one per training seed, sharing what they
+    share) acts on the blocks of rows of its members. Needs ``max_envs`` None.
 
     The controller has ``batched = True`` and ``predict(obs (n, k), state,
     episode_start (n,), deterministic)``; ``episode_start[i]`` marks the first step of
@@ -180,8 +186,13 @@ def evaluate_batch(
         )
     from .envs.batch import AutogyroBatch, make_options
 
+    if isinstance(replicas, bool) or not isinstance(replicas, int) or replicas < 1:
+        raise ValueError(f"replicas must be an int >= 1, got {replicas!r}")
+    if replicas > 1 and max_envs is not None:
+        raise ValueError("replicas > 1 needs every case in its own slot (max_envs None)")
     levels = (turbulence,) if isinstance(turbulence, str) else tuple(turbulence)
     cases = [c for lv in levels for c in evaluation_set(task, lv, n_cases, set_version, split)]
+    cases = cases * replicas
     spec = gym.spec(env_id(task, version))
     kwargs = {**spec.kwargs, **(env_kwargs or {})}
     kwargs.setdefault("max_episode_steps", spec.max_episode_steps)
@@ -390,6 +401,34 @@ def run_set(
     return {lv: evaluate(controller, task, lv, cases, **kw) for lv in levels}  # type: ignore[arg-type]
 
 
+def _run_seeds(
+    controllers: list[Any],
+    task: str,
+    levels: tuple[str, ...],
+    cases: int,
+    env_kwargs: dict[str, Any],
+    version: str,
+    set_version: str,
+    split: str | None,
+) -> list[dict[str, list[dict[str, Any]]]]:
+    """:func:`run_set` for each controller; in one batch (``replicas``) when they are
+    batched and their class can ``combine`` them (a trained agent's seeds: the residual
+    agents then step one base controller for all their seeds)."""
+    first = controllers[0]
+    combine = getattr(type(first), "combine", None)
+    if (len(controllers) < 2 or combine is None
+            or not all(type(c) is type(first) and getattr(c, "batched", False)
+                       for c in controllers)):
+        return [run_set(c, task, levels, cases, env_kwargs, version, set_version, split)
+                for c in controllers]
+    res = evaluate_batch(combine(controllers), task, levels, cases, env_kwargs or None,
+                         version=version, set_version=set_version, split=split,
+                         replicas=len(controllers))
+    per = len(levels) * cases
+    return [{lv: res[r * per + k * cases : r * per + (k + 1) * cases]
+             for k, lv in enumerate(levels)} for r in range(len(controllers))]
+
+
 def score(
     make: Callable[[str, str], Any | None],
     tasks: tuple[str, ...],
@@ -424,8 +463,8 @@ def score(
             seeded = made if isinstance(made, list) else [(None, made)]
             seeded = [m if isinstance(m, tuple) else (None, m) for m in seeded]
             t0 = time.perf_counter()
-            runs = [run_set(c, task, levels, cases, kw, version, set_version, split)
-                    for _, c in seeded]
+            runs = _run_seeds([c for _, c in seeded], task, levels, cases, kw, version,
+                              set_version, split)
             name = getattr(seeded[0][1], "name", kind)
             for level in levels:
                 episodes = [ep for r in runs for ep in r[level]]

@@ -34,3 +34,27 @@ def test_tasks_must_exist_in_the_env_version(capsys: pytest.CaptureFixture[str])
     with pytest.raises(SystemExit):
         compare.main(["--env-version", "v0", "--tasks", "ForcedLanding", "--no-plots"])
     assert "no v0 env ids" in capsys.readouterr().err
+
+
+def test_seeds_flown_in_one_batch_equal_their_separate_runs() -> None:
+    """A trained agent's seeds combined in one batch (one shared residual base) give each
+    seed's episodes exactly as its own batch does; bad replica counts are refused."""
+    from agents.ppo import PPOPolicy
+    from alsr_gym.evaluation import _run_seeds, evaluate_batch, run_set
+
+    root = Path(__file__).resolve().parents[2] / "checkpoints" / "v1"
+    levels = ("light", "moderate")
+    for kind in ("residual", "ppo"):
+        def load(kind: str = kind) -> list[PPOPolicy]:
+            return [PPOPolicy.load(root / f"{kind}_recovery_s{s}") for s in (0, 1)]
+
+        alone = [run_set(p, "Recovery", levels, 3, {}, "v1", "v1", "validation")
+                 for p in load()]
+        together = _run_seeds(load(), "Recovery", levels, 3, {}, "v1", "v1", "validation")
+        # every metric bit for bit (NaN where undefined, e.g. no recovery time)
+        assert json.dumps(together) == json.dumps(alone)
+    pol = PPOPolicy.load(root / "ppo_recovery_s0")
+    with pytest.raises(ValueError, match="replicas must be"):
+        evaluate_batch(pol, "Recovery", "light", 2, replicas=0)
+    with pytest.raises(ValueError, match="max_envs None"):
+        evaluate_batch(pol, "Recovery", "light", 2, replicas=2, max_envs=1)
