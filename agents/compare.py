@@ -169,6 +169,16 @@ class Progress:
               f"{elapsed / 60:.1f} min so far, about {left / 60:.1f} min left)", flush=True)
 
 
+def _one_torch_thread() -> None:
+    """A worker's torch on one thread: the workers share the cores (torch's default, a
+    thread per core in every worker, oversubscribes them)."""
+    try:
+        import torch
+    except ImportError:
+        return
+    torch.set_num_threads(1)
+
+
 def _score_unit(job: tuple[Any, ...]) -> tuple[str, str, list[dict[str, Any]], float]:
     """One (task, kind) of the comparison, in a worker process."""
     task, kind, levels, cases, checkpoints, version, preset_name, split = job
@@ -218,7 +228,7 @@ def compare(
         saved = os.environ.get("NUMBA_NUM_THREADS")
         os.environ["NUMBA_NUM_THREADS"] = "1"
         try:
-            pool = mp.get_context("spawn").Pool(workers)
+            pool = mp.get_context("spawn").Pool(workers, initializer=_one_torch_thread)
         finally:
             if saved is None:
                 del os.environ["NUMBA_NUM_THREADS"]
