@@ -122,15 +122,22 @@ class PPOPolicy:
         episode_start: Any = None,
         deterministic: bool = True,
     ) -> tuple[np.ndarray, Any]:
+        a = self.network_action(obs, episode_start, deterministic)
+        if self.base is not None:
+            base, _ = self.base.predict(obs, None, episode_start)
+            a = np.clip(base + self.residual_scale * a, -1.0, 1.0)
+        return np.asarray(a, dtype=np.float32), state
+
+    def network_action(self, obs: np.ndarray, episode_start: Any = None,
+                       deterministic: bool = True) -> np.ndarray:
+        """The network's action (a residual's correction before scaling) for ``obs``:
+        stacked if the policy was trained on a history, normalised, clipped."""
         x = np.asarray(obs)
         if self.history is not None:  # the stacked input the policy was trained on
             x = self.history(x, episode_start)
         o = np.clip((x - self.mean) / self.std, -self.clip, self.clip)
         a, _ = self.model.predict(o.astype(np.float32), deterministic=deterministic)
-        if self.base is not None:
-            base, _ = self.base.predict(obs, None, episode_start)
-            a = np.clip(base + self.residual_scale * a, -1.0, 1.0)
-        return np.asarray(a, dtype=np.float32), state
+        return np.asarray(a)
 
     @classmethod
     def combine(cls, policies: list[PPOPolicy]) -> SeedBlocks:
@@ -237,15 +244,12 @@ class SeedBlocks:
             raise ValueError(f"SeedBlocks: {n} rows do not split into {r} equal blocks")
         b = n // r
         start = None if episode_start is None else np.asarray(episode_start)
-        parts = []
-        for k, p in enumerate(self.policies):
-            x = obs[k * b : (k + 1) * b]
-            if p.history is not None:
-                x = p.history(x, None if start is None else start[k * b : (k + 1) * b])
-            o = np.clip((x - p.mean) / p.std, -p.clip, p.clip)
-            a, _ = p.model.predict(o.astype(np.float32), deterministic=deterministic)
-            parts.append(np.asarray(a))
-        act = np.concatenate(parts)
+        act = np.concatenate([
+            p.network_action(obs[k * b : (k + 1) * b],
+                             None if start is None else start[k * b : (k + 1) * b],
+                             deterministic)
+            for k, p in enumerate(self.policies)
+        ])
         if self.base is not None and self.scale is not None:
             base, _ = self.base.predict(obs, None, episode_start)
             act = np.clip(base + self.scale * act, -1.0, 1.0)
