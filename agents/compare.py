@@ -143,10 +143,11 @@ def make_controller(
 
 
 # relative cost of a controller's set, for the estimate of the time left: per env step
-# of each kind, measured on the main job (a trained agent's for its three seeds; the
-# residual's includes its LQR + EKF base), and the tasks' typical episode lengths
-_KIND_COST = {"open": 0.3, "random": 0.3, "lqr": 1.0, "lqr_ekf": 3.0, "ppo": 4.5,
-              "residual": 13.5}
+# of each kind, measured on the main job (a trained agent's for its five seeds in one
+# batch; the residual's includes its LQR + EKF base), and the tasks' typical episode
+# lengths
+_KIND_COST = {"open": 0.5, "random": 0.5, "lqr": 1.0, "lqr_ekf": 3.5, "ppo": 5.0,
+              "residual": 20.0}
 _TASK_STEPS = {"Stabilize": 1500, "Recovery": 400, "Landing": 800, "ForcedLanding": 1600}
 
 
