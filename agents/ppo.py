@@ -225,11 +225,8 @@ class SeedBlocks:
         self.scale = policies[0].residual_scale
 
     def reset(self) -> None:
-        for p in self.policies:
-            if p.history is not None:
-                p.history.reset()
-        if self.base is not None:
-            self.base.reset()
+        for p in self.policies:  # each one's history; the first's base is the shared one
+            p.reset()
 
     def predict(
         self,
