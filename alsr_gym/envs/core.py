@@ -251,7 +251,9 @@ def _step_one(
             ok = False
     crash = why != Reason.NONE and why != _GOOD_A and why != _GOOD_B
     if crash:
-        terms[i, int(cfg[Cfg.TERMINAL_TERM])] = -1.0
+        # -1, plus what the task grades a crash (ForcedLanding: a hard landing's sink)
+        k = int(cfg[Cfg.TERMINAL_TERM])
+        terms[i, k] = -1.0 + min(terms[i, k], 0.0)
     if ok:
         mem[i, M.SUCCESS] = 1.0
     r = 0.0

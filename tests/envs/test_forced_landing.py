@@ -86,7 +86,10 @@ def _contact(env: gym.Env, sink: float, bank: float = 0.0, pitch: float = 0.05,
         (1.5, 0.0, 0.05, "touchdown", True),
         (3.0, 0.0, 0.05, "touchdown", False),  # firm: graded, not a success
         (5.0, 0.0, 0.05, "hard landing", False),
+        (15.0, 0.0, 0.05, "hard landing", False),  # graded by its sink rate
+        (30.0, 0.0, 0.05, "hard landing", False),  # the grade's cap
         (1.5, 0.35, 0.05, "rotor strike", False),  # 20 deg bank
+        (15.0, 0.35, 0.05, "rotor strike", False),  # graded as a hard landing is
         (1.5, 0.0, 0.5, "tail strike", False),  # 29 deg nose up
     ],
 )
@@ -97,13 +100,17 @@ def test_touchdown_is_graded_on_sink_attitude_and_distance(
     info = _contact(env, sink, bank, pitch)
     assert info["reason"] == reason and info["success"] is success
     terminal = info["reward_terms"]["terminal"]
+    m = info["episode_metrics"]
     if success:
         assert terminal == pytest.approx(100.0)
     elif reason == "touchdown":
         assert -100.0 < terminal < 100.0
     else:
-        assert terminal == pytest.approx(-100.0)
-    m = info["episode_metrics"]
+        # a crash on the ground: the crash penalty and half of it more at 20 m/s above
+        # the hard-landing limit
+        grade = 0.5 * min(max(m["touchdown_sink_rate"] - 3.5, 0.0) / 20.0, 1.0)
+        assert terminal == pytest.approx(-100.0 * (1.0 + grade))
+        assert (terminal < -100.0) == (sink > 3.5)
     assert m["touchdown_bank"] == pytest.approx(bank, abs=0.02)
 
 

@@ -135,15 +135,23 @@ def test_landing_progress_attitude_and_graded_touchdown(mod) -> None:  # type: i
     assert reason == Reason.ROTOR_STRIKE and not ok
 
 
-def test_forced_landing_sink_term_only_near_the_ground() -> None:
+def test_forced_landing_sink_term_only_above_the_flare_profile() -> None:
+    """Below 30 m the sink may exceed 2.5 m/s by h / 1.5 s; beyond that the term falls
+    linearly, -1 at 20 m/s over the profile."""
     ep, mem, cfg, t = _arrays()
     x = _level(40.0, 100.0)
     x[2] = 12.0  # sinking 12 m/s
     _call(forced_landing, x, 0.0, 41.8, ep, mem, cfg, t)
-    assert t[forced_landing.T.SINK_RATE] == 0.0
+    assert t[forced_landing.T.SINK_RATE] == 0.0  # high up
     x[8] = -20.0
     _call(forced_landing, x, 0.0, 41.8, ep, mem, cfg, t)
-    assert t[forced_landing.T.SINK_RATE] == pytest.approx(-1.0)  # (12 - 6) / 6 = 1
+    assert t[forced_landing.T.SINK_RATE] == 0.0  # 2.5 + 20 / 1.5 = 15.8 m/s allowed at 20 m
+    x[8] = -3.0
+    _call(forced_landing, x, 0.0, 41.8, ep, mem, cfg, t)
+    assert t[forced_landing.T.SINK_RATE] == pytest.approx(-(12.0 - 4.5) / 20.0)
+    x[2] = 40.0
+    _call(forced_landing, x, 0.0, 41.8, ep, mem, cfg, t)
+    assert t[forced_landing.T.SINK_RATE] == pytest.approx(-1.0)  # capped
 
 
 def test_reward_weights_replace_the_named_terms_weights_only() -> None:

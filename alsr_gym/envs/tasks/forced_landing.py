@@ -42,7 +42,20 @@ TRIM_SPEED_HEIGHT = 300.0  # m, start of reset(options={"trim_speed": ...})
 
 T = terms(("progress", "energy", "attitude", "rotor_band", "sink_rate", "terminal",
            "effort"))
-WEIGHTS = (1.0, 0.2, 0.2, 0.3, 0.2, 100.0, 0.05)
+# per 50 Hz step: the energy and attitude terms weigh 0.02 so that the turns and S-turns an
+# approach needs (banks of 30-35 deg, 30 s of them) cost less than a crash; at 0.2 a
+# successful landing scored -90 to -300 and a dive into the ground near the mark -40
+WEIGHTS = (1.0, 0.02, 0.02, 0.3, 0.2, 100.0, 0.05)
+# the sink-rate term's flare profile: below 30 m the sink may exceed the touchdown limit
+# by h / FLARE_TAU (the sink at which the ground is FLARE_TAU seconds away); the attitude
+# flare of the LQR baseline sinks 13 m/s at 20 m, 7.4 at 10 m and 2.7 at 3 m, inside it
+FLARE_TAU = 1.5  # s
+FLARE_HEIGHT = 30.0  # m
+# a crash on the ground (hard landing, rotor or tail strike) costs the crash penalty and up
+# to HARD_GRADE more, growing with the sink rate over the hard-landing limit (full at
+# HARD_SPAN above it): a gradient toward the flare that the flat crash penalty does not give
+HARD_GRADE = 0.5
+HARD_SPAN = 20.0  # m/s
 
 # running memory: Landing's touchdown and distance slots, then the attitude at contact
 TD_SINK, TD_DIST, TD_GSPEED, PREV_DIST = (landing.TD_SINK, landing.TD_DIST, landing.TD_GSPEED,
@@ -76,10 +89,11 @@ def step_terms(
     )
     lo, hi = cfg[Cfg.OMEGA_LOW], cfg[Cfg.OMEGA_HIGH]
     t[T.ROTOR_BAND] = -min(max(0.0, lo - x[12], x[12] - hi) / 20.0, 1.0)
-    # a steep final approach is normal power off; only a sink that a flare below 30 m
-    # cannot arrest is penalised
-    if h < 30.0:
-        t[T.SINK_RATE] = -min((max(0.0, vd - 6.0) / 6.0) ** 2, 1.0)
+    # a steep final approach is normal power off; below 30 m only the sink above the
+    # flare profile is penalised, linearly up to 20 m/s above it
+    if h < FLARE_HEIGHT:
+        allowed = landing.MAX_SINK + h / FLARE_TAU
+        t[T.SINK_RATE] = -min(max(0.0, vd - allowed) / 20.0, 1.0)
     if h <= landing.WHEEL_HEIGHT:
         mem[TD_PITCH] = x[10]
         mem[TD_BANK] = x[9]
@@ -87,6 +101,11 @@ def step_terms(
                                               TD_DIST, TD_GSPEED)
         if reason == Reason.TOUCHDOWN:
             t[T.TERMINAL] = score
+        else:
+            # a hard landing, rotor strike or tail strike: graded by the same sink (were
+            # it the hard landing's alone, a strike would be the cheaper crash); added to
+            # the crash penalty by the core
+            t[T.TERMINAL] = -HARD_GRADE * min(max(vd - landing.HARD_SINK, 0.0) / HARD_SPAN, 1.0)
         return reason, ok
     return Reason.NONE, False
 
@@ -193,9 +212,13 @@ UNIT = TaskUnit(
     weights=WEIGHTS,
     reward_doc=(
         "progress (metres closed on the mark / 10); energy: -min(((h - d/3)/50 m)^2, 1), "
-        "height against a 1:3 path to the mark; attitude; rotor_band; sink_rate (below 30 m, "
-        "above 6 m/s); terminal as in Landing (1 for a successful touchdown, graded "
-        "otherwise, -1 on a crash or hard landing); effort."
+        "height against a 1:3 path to the mark; attitude; rotor_band; sink_rate (below 30 m: "
+        "-min((sink - 2.5 m/s - h / 1.5 s) / 20 m/s, 1) where positive, the sink above a "
+        "flare's profile); terminal as in Landing (1 for a successful touchdown, graded "
+        "otherwise, -1 on a crash) and on a crash on the ground (hard landing, rotor or tail "
+        "strike) -1 - 0.5 min((sink - 3.5 m/s) / 20 m/s, 1); effort. Weights per 50 Hz "
+        "step: energy and attitude 0.02, so that a landing flown with the turns it needs "
+        "outscores a crash."
     ),
     max_episode_steps=3000,
     altitude=300.0,
