@@ -218,9 +218,12 @@ CONFIGS: dict[str, PPOConfig] = {
         env_kwargs={"turbulence": "random"}
     ),
     # the engine-out landing: Landing's long-horizon settings (a 60 s episode, one
-    # touchdown score at the end)
+    # touchdown score at the end). v3: 24 M steps on the reward that ranks a landing above
+    # a crash (ForcedLanding-v1's, from 1d81143); on the earlier reward the v2 agents
+    # (6 M steps) flew into the ground near the mark. A pilot (seed 0) flared: median
+    # touchdown sink 14 m/s at 6 M steps, 6 m/s at 12 M (results/ppo/forcedlanding/)
     "ForcedLanding": PPOConfig(
-        "ForcedLanding", version="v2", total_timesteps=6_000_000, gamma=0.999,
+        "ForcedLanding", version="v3", total_timesteps=24_000_000, gamma=0.999,
         gae_lambda=0.98, n_steps=1024, batch_size=8192, eval_cases=50,
         env_kwargs={"turbulence": "random"}
     ),
@@ -242,7 +245,9 @@ RESIDUAL_BASE: dict[str, PPOConfig] = {
                           env_kwargs={"turbulence": "random"}),
     "Landing": PPOConfig("Landing", version="v2", gamma=0.999, gae_lambda=0.98, n_steps=1024,
                          batch_size=8192, eval_cases=50, env_kwargs={"turbulence": "random"}),
-    "ForcedLanding": CONFIGS["ForcedLanding"],
+    "ForcedLanding": PPOConfig("ForcedLanding", version="v2", total_timesteps=6_000_000,
+                               gamma=0.999, gae_lambda=0.98, n_steps=1024, batch_size=8192,
+                               eval_cases=50, env_kwargs={"turbulence": "random"}),
 }
 
 
