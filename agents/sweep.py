@@ -10,8 +10,9 @@ torch thread per job). Without ``--address`` Ray starts an embedded local instan
 ``--workers`` CPUs (default: all of this machine's); with one, the jobs go to that
 cluster (whose workers must have this package installed). The sweep is resumable: a
 finished job is skipped, an interrupted one continues from its newest checkpoint. Jobs
-are started longest first; progress and the estimated time left are printed as they
-finish, and ``OUT/sweep.json`` lists every job's outcome.
+are started longest first; progress and the estimated time left (from every job's steps,
+the running ones' read from their learning curves) are printed as jobs finish and every
+5 min, and ``OUT/sweep.json`` lists every job's outcome.
 """
 
 from __future__ import annotations
@@ -93,6 +94,29 @@ def run_job(job: Job, out: str) -> dict[str, Any]:
             "timesteps": meta["timesteps"], "wall_clock_s": meta["wall_clock_s"]}
 
 
+# seconds between progress lines while no job finishes
+PROGRESS_EVERY_S = 300.0
+
+
+def steps_recorded(folder: Path) -> int:
+    """The steps a run folder's learning curve has reached, 0 without one: a running job's
+    progress where the driver can read its folder (on a cluster without a shared folder
+    the running jobs count as not started, and the estimate waits for them to finish)."""
+    try:
+        rows = (folder / "learning_curve.csv").read_text().splitlines()
+        return int(rows[-1].split(",")[0])
+    except (OSError, ValueError, IndexError):
+        return 0
+
+
+def time_left(elapsed: float, done: float, total: float) -> str:
+    """The estimate of the time left, from the steps trained so far (of every job, the
+    running ones' included: jobs run side by side) at the rate so far."""
+    if done <= 0:
+        return "time left not known yet"
+    return f"about {elapsed * max(total - done, 0.0) / done / 60:.0f} min left"
+
+
 def jobs_of(tasks: list[str], agents: list[str], seeds: list[int],
             changes: dict[str, Any]) -> list[Job]:
     jobs = [Job(a, t, s, job_config(a, t, changes)) for a in agents for t in tasks for s in seeds]
@@ -118,25 +142,33 @@ def sweep(jobs: list[Job], out: Path, workers: int | None, address: str | None) 
     todo = [j for j in jobs if state_of(out / j.name, j.config) != "done"]
     print(f"sweep: {len(jobs)} jobs, {len(jobs) - len(todo)} already done, "
           f"{len(todo)} to run on {int(ray.cluster_resources().get('CPU', 0))} CPUs", flush=True)
+    # the steps each job still has to train (a resumed one continues from its curve's)
+    start = {j.name: steps_recorded(out / j.name) for j in todo}
+    work = {j.name: max(j.config.total_timesteps - start[j.name], 1) for j in todo}
     pending = {remote.remote(j, str(out)): j for j in todo}
-    total_steps = sum(j.config.total_timesteps for j in todo) or 1
-    done_steps, t0 = 0, time.perf_counter()
+    t0 = time.perf_counter()
     outcomes: list[Any] = []
     try:
         while pending:
-            ready, _ = ray.wait(list(pending), num_returns=1)
-            job = pending.pop(ready[0])
-            try:
-                res = ray.get(ready[0])
-            except Exception as e:
-                res = {"job": job.name, "state": f"failed: {e}"}
-            outcomes.append(res)
-            done_steps += job.config.total_timesteps
+            ready, _ = ray.wait(list(pending), num_returns=1, timeout=PROGRESS_EVERY_S)
+            if ready:
+                job = pending.pop(ready[0])
+                try:
+                    res = ray.get(ready[0])
+                except Exception as e:
+                    res = {"job": job.name, "state": f"failed: {e}"}
+                outcomes.append(res)
+                (out / "sweep.json").write_text(json.dumps(outcomes, indent=1) + "\n")
+                head = f"sweep: {len(outcomes)}/{len(todo)} {res['job']} {res['state']}"
+            else:
+                head = f"sweep: {len(outcomes)}/{len(todo)} done"
+            running = {j.name for j in pending.values()}
+            done = sum(work[n] if n not in running else
+                       min(max(steps_recorded(out / n) - start[n], 0), work[n])
+                       for n in work)
             elapsed = time.perf_counter() - t0
-            left = elapsed * (total_steps - done_steps) / done_steps
-            print(f"sweep: {len(outcomes)}/{len(todo)} {res['job']} {res['state']} "
-                  f"({elapsed / 60:.1f} min so far, about {left / 60:.0f} min left)", flush=True)
-            (out / "sweep.json").write_text(json.dumps(outcomes, indent=1) + "\n")
+            print(f"{head} ({elapsed / 60:.1f} min so far, "
+                  f"{time_left(elapsed, done, sum(work.values()))})", flush=True)
     finally:
         ray.shutdown()
     return outcomes

@@ -50,6 +50,25 @@ def test_sweep_runs_through_ray_and_resumes(tmp_path: Path,
     assert "2 already done, 0 to run" in capsys.readouterr().out
 
 
+def test_sweep_time_left_counts_the_running_jobs(tmp_path: Path) -> None:
+    """Jobs run side by side: the estimate uses every job's steps, the running ones' read
+    from their learning curves (it said 97 min left with 1 min to go when three jobs of
+    equal length ran together and it counted finished jobs alone)."""
+    run = tmp_path / "ppo_forcedlanding_s0"
+    assert sweep.steps_recorded(run) == 0  # no folder yet
+    run.mkdir()
+    (run / "learning_curve.csv").write_text(
+        "timesteps,wall_s,eval_success,eval_return\n200000,18.7,0.0,-74.1\n"
+        "400000,37.0,0.0,-70.2\n")
+    assert sweep.steps_recorded(run) == 400_000
+    (run / "learning_curve.csv").write_text("timesteps,wall_s,eval_success,eval_return\n")
+    assert sweep.steps_recorded(run) == 0  # a header only
+    # three equal jobs after 40 min, one done and two at 90 %: 40 * 0.2 / 2.8 = 2.9 min
+    # left (counting the finished job alone, 80 min)
+    assert sweep.time_left(40.0 * 60, 1.0 + 2 * 0.9, 3.0) == "about 3 min left"
+    assert sweep.time_left(60.0, 0.0, 3.0) == "time left not known yet"
+
+
 def test_zoo_file_is_the_configs() -> None:
     """The shipped rl-zoo3 file is what agents.zoo renders from CONFIGS, and it parses
     to the configs' values."""
