@@ -251,7 +251,7 @@ def _step_one(
             ok = False
     crash = why != Reason.NONE and why != _GOOD_A and why != _GOOD_B
     if crash:
-        # -1, plus what the task grades a crash (ForcedLanding: a hard landing's sink)
+        # -1, plus what the task grades a crash (ForcedLanding: a ground crash by its sink)
         k = int(cfg[Cfg.TERMINAL_TERM])
         terms[i, k] = -1.0 + min(terms[i, k], 0.0)
     if ok:
