@@ -221,9 +221,13 @@ CONFIGS: dict[str, PPOConfig] = {
     # touchdown score at the end). v3: 24 M steps on the reward that ranks a landing above
     # a crash (ForcedLanding-v1's, from 1d81143); on the earlier reward the v2 agents
     # (6 M steps) flew into the ground near the mark. A pilot (seed 0) flared: median
-    # touchdown sink 14 m/s at 6 M steps, 6 m/s at 12 M (results/ppo/forcedlanding/)
+    # touchdown sink 14 m/s at 6 M steps, 6 m/s at 12 M (results/ppo/forcedlanding/).
+    # v4: the v3 hyperparameters on the reward with the concave crash grade and the
+    # energy term unsaturated to 150 m off the path (the v3 seeds flared to 6 m/s but
+    # crossed the mark 50-190 m high and landed 115-463 m past it); the shipped seeds
+    # trained on it for 9.6 M steps, then on the energy height (the next commit)
     "ForcedLanding": PPOConfig(
-        "ForcedLanding", version="v3", total_timesteps=24_000_000, gamma=0.999,
+        "ForcedLanding", version="v4", total_timesteps=24_000_000, gamma=0.999,
         gae_lambda=0.98, n_steps=1024, batch_size=8192, eval_cases=50,
         env_kwargs={"turbulence": "random"}
     ),

@@ -107,8 +107,8 @@ def test_touchdown_is_graded_on_sink_attitude_and_distance(
         assert -100.0 < terminal < 100.0
     else:
         # a crash on the ground: the crash penalty and half of it more at 20 m/s above
-        # the hard-landing limit
-        grade = 0.5 * min(max(m["touchdown_sink_rate"] - 3.5, 0.0) / 20.0, 1.0)
+        # the hard-landing limit, growing as the square root of the excess
+        grade = 0.5 * math.sqrt(min(max(m["touchdown_sink_rate"] - 3.5, 0.0) / 20.0, 1.0))
         assert terminal == pytest.approx(-100.0 * (1.0 + grade))
         assert (terminal < -100.0) == (sink > 3.5)
     assert m["touchdown_bank"] == pytest.approx(bank, abs=0.02)

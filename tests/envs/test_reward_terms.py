@@ -112,7 +112,16 @@ def test_landing_progress_attitude_and_graded_touchdown(mod) -> None:  # type: i
         assert t[T.GLIDE_PATH] == pytest.approx(-min(want**2, 1.0))
     else:
         want = (60.0 - 300.0 / 3.0) / 50.0
-        assert t[T.ENERGY] == pytest.approx(-min(want**2, 1.0))
+        assert t[T.ENERGY] == pytest.approx(-(want**2))
+        # beyond 50 m off the 1:3 path the term is linear (it continues the parabola's
+        # slope), down to -5 at 150 m off
+        for height, term in ((200.0, -3.0), (20.0, -2.2), (250.0, -5.0), (400.0, -5.0)):
+            x[8] = -height
+            mem[mod.PREV_DIST] = 300.0
+            _call(mod, x, 0.0, 40.0, ep, mem, cfg, t)
+            assert t[T.ENERGY] == pytest.approx(term)
+        x[8] = -60.0
+        x[8] = -60.0
     # touchdown 20 m from the mark at 1.5 m/s sink and 20 m/s ground speed: success
     x = _level(20.0, 0.55)
     x[2] = 1.5

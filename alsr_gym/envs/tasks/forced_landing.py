@@ -37,6 +37,12 @@ ALTITUDE_RANGE = (250.0, 400.0)  # m at the engine failure
 RANGE_OVER_HEIGHT = (2.6, 3.4)
 CROSS_TRACK = 50.0  # m, lateral offset of the start
 ENERGY_SLOPE = 1.0 / 3.0  # height over distance of the energy-management reference path
+ENERGY_SCALE = 50.0  # m off that path at which the energy term is -1
+# the energy term's floor, reached 150 m off the path. Capped at -1 (50 m off), the term
+# did not tell a glide 50 m high from one 150 m high: PPO glided straight at the mark,
+# stretched the glide by slowing down and crossed it 100-190 m high (the LQR + EKF's
+# S-turns cross it 0-100 m up, below the path)
+ENERGY_CAP = 5.0
 MAX_DISTANCE = 75.0  # m from the mark for success (an unpowered arrival)
 TRIM_SPEED_HEIGHT = 300.0  # m, start of reset(options={"trim_speed": ...})
 
@@ -52,8 +58,10 @@ WEIGHTS = (1.0, 0.02, 0.02, 0.3, 0.2, 100.0, 0.05)
 FLARE_TAU = 1.5  # s
 FLARE_HEIGHT = 30.0  # m
 # a crash on the ground (hard landing, rotor or tail strike) costs the crash penalty and up
-# to HARD_GRADE more, growing with the sink rate over the hard-landing limit (full at
-# HARD_SPAN above it): a gradient toward the flare that the flat crash penalty does not give
+# to HARD_GRADE more, growing with the square root of the sink rate over the hard-landing
+# limit (full at HARD_SPAN above it): a gradient toward the flare that the flat crash
+# penalty does not give, steepest near the limit (graded linearly, a crash at 7 m/s cost
+# 9 points more than one at 3.5 m/s, and PPO's flares stopped at 5.6-6.1 m/s)
 HARD_GRADE = 0.5
 HARD_SPAN = 20.0  # m/s
 
@@ -80,9 +88,10 @@ def step_terms(
     t[T.PROGRESS] = (mem[PREV_DIST] - dist) / 10.0
     mem[PREV_DIST] = dist
     # energy: height against the reference path to the mark (too high overshoots, too low
-    # falls short), scaled by 50 m
-    eh = (h - ENERGY_SLOPE * dist) / 50.0
-    t[T.ENERGY] = -min(eh * eh, 1.0)
+    # falls short), scaled by 50 m: quadratic within 50 m of the path, linear beyond it down
+    # to -ENERGY_CAP
+    eh = abs(h - ENERGY_SLOPE * dist) / ENERGY_SCALE
+    t[T.ENERGY] = -min(eh * eh if eh < 1.0 else 2.0 * eh - 1.0, ENERGY_CAP)
     t[T.ATTITUDE] = -min(
         (x[9] / (20.0 * deg)) ** 2 + (x[3] ** 2 + x[4] ** 2 + x[5] ** 2) / (20.0 * deg) ** 2,
         1.0,
@@ -105,7 +114,9 @@ def step_terms(
             # a hard landing, rotor strike or tail strike: graded by the same sink (were
             # it the hard landing's alone, a strike would be the cheaper crash); added to
             # the crash penalty by the core
-            t[T.TERMINAL] = -HARD_GRADE * min(max(vd - landing.HARD_SINK, 0.0) / HARD_SPAN, 1.0)
+            # concave, so that the last m/s above the limit weigh most
+            t[T.TERMINAL] = -HARD_GRADE * math.sqrt(
+                min(max(vd - landing.HARD_SINK, 0.0) / HARD_SPAN, 1.0))
         return reason, ok
     return Reason.NONE, False
 
@@ -211,12 +222,13 @@ UNIT = TaskUnit(
     terms=T,
     weights=WEIGHTS,
     reward_doc=(
-        "progress (metres closed on the mark / 10); energy: -min(((h - d/3)/50 m)^2, 1), "
-        "height against a 1:3 path to the mark; attitude; rotor_band; sink_rate (below 30 m: "
+        "progress (metres closed on the mark / 10); energy: with e = |h - d/3| / 50 m the "
+        "height off a 1:3 path to the mark, -e^2 within 50 m of it and -(2e - 1) beyond, "
+        "down to -5 (150 m off); attitude; rotor_band; sink_rate (below 30 m: "
         "-min((sink - 2.5 m/s - h / 1.5 s) / 20 m/s, 1) where positive, the sink above a "
         "flare's profile); terminal as in Landing (1 for a successful touchdown, graded "
         "otherwise, -1 on a crash) and on a crash on the ground (hard landing, rotor or tail "
-        "strike) -1 - 0.5 min((sink - 3.5 m/s) / 20 m/s, 1); effort. Weights per 50 Hz "
+        "strike) -1 - 0.5 sqrt(min((sink - 3.5 m/s) / 20 m/s, 1)); effort. Weights per 50 Hz "
         "step: energy and attitude 0.02, so that a landing flown with the turns it needs "
         "outscores a crash."
     ),
