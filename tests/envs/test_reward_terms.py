@@ -111,16 +111,31 @@ def test_landing_progress_attitude_and_graded_touchdown(mod) -> None:  # type: i
         want = (60.0 - math.tan(7 * DEG) * 300.0 - 1.0) / 30.0
         assert t[T.GLIDE_PATH] == pytest.approx(-min(want**2, 1.0))
     else:
-        want = (60.0 - 300.0 / 3.0) / 50.0
+        # the energy height (at the 40 m/s reference speed, the height) against a 1:3 path
+        # that reaches the ground 100 m short of the mark
+        path = (300.0 - 100.0) / 3.0
+        want = (60.0 - path) / 50.0
         assert t[T.ENERGY] == pytest.approx(-(want**2))
-        # beyond 50 m off the 1:3 path the term is linear (it continues the parabola's
-        # slope), down to -5 at 150 m off
-        for height, term in ((200.0, -3.0), (20.0, -2.2), (250.0, -5.0), (400.0, -5.0)):
+        # beyond 50 m off the path the term is linear (it continues the parabola's slope),
+        # down to -5 at 150 m off
+        for height, term in ((path + 100.0, -3.0), (path - 60.0, -1.4), (250.0, -5.0),
+                             (400.0, -5.0)):
             x[8] = -height
             mem[mod.PREV_DIST] = 300.0
             _call(mod, x, 0.0, 40.0, ep, mem, cfg, t)
             assert t[T.ENERGY] == pytest.approx(term)
+        # speed is energy: 60 m/s at 60 m holds (60^2 - 40^2) / 2g = 102 m more
         x[8] = -60.0
+        mem[mod.PREV_DIST] = 300.0
+        _call(mod, x, 0.0, 60.0, ep, mem, cfg, t)
+        e = (60.0 + (60.0**2 - 40.0**2) / (2 * 9.81) - path) / 50.0
+        assert t[T.ENERGY] == pytest.approx(-(2 * e - 1))
+        # inside 100 m of the mark the path is the ground
+        x[6], x[8] = -50.0, -10.0
+        mem[mod.PREV_DIST] = 50.0
+        _call(mod, x, 0.0, 40.0, ep, mem, cfg, t)
+        assert t[T.ENERGY] == pytest.approx(-((10.0 / 50.0) ** 2))
+        x[6] = -300.0
         x[8] = -60.0
     # touchdown 20 m from the mark at 1.5 m/s sink and 20 m/s ground speed: success
     x = _level(20.0, 0.55)

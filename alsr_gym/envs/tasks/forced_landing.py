@@ -37,6 +37,15 @@ ALTITUDE_RANGE = (250.0, 400.0)  # m at the engine failure
 RANGE_OVER_HEIGHT = (2.6, 3.4)
 CROSS_TRACK = 50.0  # m, lateral offset of the start
 ENERGY_SLOPE = 1.0 / 3.0  # height over distance of the energy-management reference path
+# the path reaches the ground AIM_SHORT short of the mark, where the flare's float begins
+# (the LQR's tuned guidance aims 115 m short)
+AIM_SHORT = 100.0  # m
+# the energy term measures the energy height, h + (V^2 - ENERGY_SPEED^2) / 2g, against
+# that path: on the height alone, PPO followed the path in a dive (50 -> 60 m/s), crossed
+# the mark 30-70 m up with 40-100 m of energy height in its speed and floated 170-300 m
+# past it
+ENERGY_SPEED = 40.0  # m/s, the approach speed the flare starts from
+GRAVITY = 9.81  # m/s^2
 ENERGY_SCALE = 50.0  # m off that path at which the energy term is -1
 # the energy term's floor, reached 150 m off the path. Capped at -1 (50 m off), the term
 # did not tell a glide 50 m high from one 150 m high: PPO glided straight at the mark,
@@ -87,10 +96,11 @@ def step_terms(
     dist = math.sqrt(dx * dx + dy * dy)
     t[T.PROGRESS] = (mem[PREV_DIST] - dist) / 10.0
     mem[PREV_DIST] = dist
-    # energy: height against the reference path to the mark (too high overshoots, too low
+    # energy: the energy height against the reference path (too high overshoots, too low
     # falls short), scaled by 50 m: quadratic within 50 m of the path, linear beyond it down
     # to -ENERGY_CAP
-    eh = abs(h - ENERGY_SLOPE * dist) / ENERGY_SCALE
+    energy_h = h + (vair * vair - ENERGY_SPEED * ENERGY_SPEED) / (2.0 * GRAVITY)
+    eh = abs(energy_h - ENERGY_SLOPE * max(dist - AIM_SHORT, 0.0)) / ENERGY_SCALE
     t[T.ENERGY] = -min(eh * eh if eh < 1.0 else 2.0 * eh - 1.0, ENERGY_CAP)
     t[T.ATTITUDE] = -min(
         (x[9] / (20.0 * deg)) ** 2 + (x[3] ** 2 + x[4] ** 2 + x[5] ** 2) / (20.0 * deg) ** 2,
@@ -222,9 +232,10 @@ UNIT = TaskUnit(
     terms=T,
     weights=WEIGHTS,
     reward_doc=(
-        "progress (metres closed on the mark / 10); energy: with e = |h - d/3| / 50 m the "
-        "height off a 1:3 path to the mark, -e^2 within 50 m of it and -(2e - 1) beyond, "
-        "down to -5 (150 m off); attitude; rotor_band; sink_rate (below 30 m: "
+        "progress (metres closed on the mark / 10); energy: with e = |h + (V^2 - (40 m/s)^2)"
+        " / 2g - max(d - 100 m, 0) / 3| / 50 m the energy height (V the airspeed) off a 1:3 "
+        "path to the ground 100 m short of the mark, -e^2 within 50 m of it and -(2e - 1) "
+        "beyond, down to -5 (150 m off); attitude; rotor_band; sink_rate (below 30 m: "
         "-min((sink - 2.5 m/s - h / 1.5 s) / 20 m/s, 1) where positive, the sink above a "
         "flare's profile); terminal as in Landing (1 for a successful touchdown, graded "
         "otherwise, -1 on a crash) and on a crash on the ground (hard landing, rotor or tail "
