@@ -227,7 +227,8 @@ CONFIGS: dict[str, PPOConfig] = {
     # crossed the mark 50-190 m high and landed 115-463 m past it); the shipped seeds
     # trained on it for 9.6 M steps (8abfcb8), then to 36 M on the energy height against
     # a path to 100 m short of the mark (following the height alone, they dived at it);
-    # seed 0 first landed at 23.6 M steps and was still climbing at 24 M
+    # seed 0 first landed at 23.6 M steps and was still climbing at 36 M (0.12 validation
+    # success), seeds 1 and 2 never landed
     "ForcedLanding": PPOConfig(
         "ForcedLanding", version="v4", total_timesteps=36_000_000, gamma=0.999,
         gae_lambda=0.98, n_steps=1024, batch_size=8192, eval_cases=50,
