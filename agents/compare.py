@@ -485,6 +485,25 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
+# the packages whose versions can move a result (the float arithmetic of the physics, the
+# estimator and the policies): run.json records them, constraints-cpu.txt pins them
+RESULT_PACKAGES = ("numpy", "scipy", "numba", "llvmlite", "gymnasium", "torch",
+                   "stable-baselines3", "control", "filterpy")
+
+
+def package_versions() -> dict[str, str | None]:
+    """The installed version of each of :data:`RESULT_PACKAGES` (None: not installed)."""
+    from importlib import metadata
+
+    found: dict[str, str | None] = {}
+    for name in RESULT_PACKAGES:
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            found[name] = None
+    return found
+
+
 def record_run(out: Path, argv: list[str] | None, wall: float, checkpoints: Path) -> None:
     """``run.json`` (the command, wall clock, versions, commit, the checkpoints' seeds and
     configs) and the same in a line at the end of ``comparison.md``."""
@@ -518,7 +537,8 @@ def record_run(out: Path, argv: list[str] | None, wall: float, checkpoints: Path
                                    "shipped": meta.get("shipped")}
     record = {"command": command, "wall_clock_s": round(wall, 1), "commit": commit,
               "alsr_gym": alsr_gym.__version__, "python": platform.python_version(),
-              "cpus": os.cpu_count(), "checkpoints": str(checkpoints), "agents": agents_used}
+              "packages": package_versions(), "cpus": os.cpu_count(),
+              "checkpoints": str(checkpoints), "agents": agents_used}
     (out / "run.json").write_text(json.dumps(record, indent=1) + "\n")
     md = out / "comparison.md"
     if md.exists():

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 pytest.importorskip("stable_baselines3")
@@ -26,6 +27,9 @@ def test_workers_give_the_same_tables(tmp_path: Path, capsys: pytest.CaptureFixt
     assert a == b and "v1 test" in a
     run = json.loads((tmp_path / "two" / "run.json").read_text())
     assert run["command"].startswith("python -m agents.compare") and run["wall_clock_s"] > 0
+    # the versions that can move a result, as installed (numpy's is the one imported)
+    assert run["packages"]["numpy"] == np.__version__ and set(run["packages"]) == set(
+        compare.RESULT_PACKAGES)
     md = (tmp_path / "two" / "comparison.md").read_text()
     assert "Written by `python -m agents.compare" in md
 
