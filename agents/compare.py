@@ -182,12 +182,13 @@ def _one_torch_thread() -> None:
 
 def _score_unit(job: tuple[Any, ...]) -> tuple[str, str, list[dict[str, Any]], float]:
     """One (task, kind) of the comparison, in a worker process."""
-    task, kind, levels, cases, checkpoints, version, preset_name, split = job
+    task, kind, levels, cases, checkpoints, version, preset_name, split, wind = job
     set_version = "v0" if split is None else "v1"
     t0 = time.perf_counter()
     rows = score(
         lambda k, t: make_controller(k, t, checkpoints, version, preset_name),
         (task,), levels, cases, (kind,), version, preset_name, set_version, split,
+        wind=wind,
     )
     return task, kind, rows, time.perf_counter() - t0
 
@@ -204,13 +205,15 @@ def compare(
     preset_name: str | None = None,
     split: str | None = "test",
     workers: int = 1,
+    wind: tuple[float, float, float] | None = None,
 ) -> list[dict[str, Any]]:
     """Evaluate every controller kind on every task and level of the env ids of
     ``version`` (flying ``preset_name``, default the version's) on the evaluation set
-    v1's ``split`` (None: the v0 set); write ``stem``.md/.csv. With ``workers`` > 1 the
+    v1's ``split`` (None: the v0 set), in a steady ``wind`` (north, east, down, m/s) where
+    given; write ``stem``.md/.csv. With ``workers`` > 1 the
     (task, kind) sets run in that many processes, longest first."""
     progress = Progress(tasks, kinds)
-    jobs = [(t, k, levels, cases, checkpoints, version, preset_name, split)
+    jobs = [(t, k, levels, cases, checkpoints, version, preset_name, split, wind)
             for t in tasks for k in kinds]
     done: dict[tuple[str, str], list[dict[str, Any]]] = {}
     if workers <= 1:
@@ -255,8 +258,10 @@ def plots(
     version: str = ENV_VERSION,
     preset_name: str | None = None,
     split: str | None = "test",
+    wind: tuple[float, float, float] | None = None,
 ) -> None:
-    """Success against turbulence; optionally time histories and learning curves."""
+    """Success against turbulence; optionally time histories (in the steady ``wind``
+    where given) and learning curves."""
     import gymnasium as gym
     import matplotlib
 
@@ -295,8 +300,10 @@ def plots(
         present = [k for k, c in made.items() if c is not None]
         cases = evaluation_set(task, "moderate", 3, "v0" if split is None else "v1", split)
         fig, axes = plt.subplots(3, len(cases), figsize=(5 * len(cases), 7.5), squeeze=False)
-        env = (gym.make(env_id(task, version)) if preset_name is None
-               else gym.make(env_id(task, version), preset=preset_name))
+        env_kw: dict[str, Any] = {} if preset_name is None else {"preset": preset_name}
+        if wind is not None:
+            env_kw["wind"] = wind
+        env = gym.make(env_id(task, version), **env_kw)
         for kind in present:
             ctrl = first(made[kind])
             for c, (seed, opts) in enumerate(cases):
@@ -410,6 +417,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--preset", default=None,
                    help="preset the envs fly (default the env version's; PPO checkpoints "
                    "are scored only on the preset they were trained on)")
+    p.add_argument("--wind", nargs=3, type=float, default=None, metavar=("N", "E", "D"),
+                   help="a steady wind (m/s towards north, east, down) in every case, on "
+                   "top of its turbulence (the env's wind option; the landing tasks "
+                   "approach the mark flying north: -8 0 0 is an 8 m/s headwind)")
     p.add_argument("--no-plots", action="store_true")
     p.add_argument("--workers", type=int, default=2,
                    help="processes that score the (task, controller) sets (default 2)")
@@ -418,6 +429,14 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.workers < 1:
         p.error(f"--workers must be >= 1, got {args.workers}")
+    if args.wind is not None:
+        from alsr_gym.envs.batch import check_wind
+
+        try:
+            check_wind(args.wind, "--wind")
+        except ValueError as e:
+            p.error(str(e))
+        args.wind = tuple(args.wind)
     if args.cases is not None and not 1 <= args.cases <= 1000:
         p.error(f"--cases must be in [1, 1000] (the size of the evaluation sets), got {args.cases}")
     from alsr_gym.envs.tasks.registry import UNITS
@@ -459,6 +478,7 @@ def main(argv: list[str] | None = None) -> int:
             preset_name=args.preset,
             split=split,
             workers=args.workers,
+            wind=args.wind,
         )
     except (OSError, ValueError) as e:  # an unusable checkpoint
         print(f"agents.compare: error: {e}", file=sys.stderr)
@@ -478,6 +498,7 @@ def main(argv: list[str] | None = None) -> int:
             version=args.env_version,
             preset_name=args.preset,
             split=split,
+            wind=args.wind,
         )
     wall = time.perf_counter() - t0
     record_run(out, argv, wall, ckdir)

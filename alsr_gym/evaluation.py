@@ -440,6 +440,7 @@ def score(
     set_version: str = EVALUATION_VERSION,
     split: str | None = None,
     progress: Callable[[str, str, float], None] | None = None,
+    wind: tuple[float, float, float] | None = None,
 ) -> list[dict[str, Any]]:
     """Evaluate every controller kind on every task and level: one row each.
 
@@ -447,13 +448,17 @@ def score(
     (one per training seed: the row is their IQM with a two-level bootstrap interval,
     :func:`seed_interval`; a list of (seed, controller) pairs names the seeds), or None
     (skipped, said on stdout); the envs are those of ``version`` flying ``preset_name``
-    (default the version's), on the evaluation set ``set_version`` (``split``). A row
+    (default the version's), on the evaluation set ``set_version`` (``split``), in a
+    steady ``wind`` (north, east, down, m/s; the env's ``wind`` option: every case of
+    the set flown in it, on top of its turbulence) where given. A row
     holds the success rate, its interval (Wilson's for one controller) and every
     metric's mean and 95 % half-width (``key`` and ``key_ci``) over all its episodes.
     ``progress(task, kind, seconds)`` is called after each controller's set.
     """
     rows: list[dict[str, Any]] = []
-    kw = {} if preset_name is None else {"preset": preset_name}
+    kw: dict[str, Any] = {} if preset_name is None else {"preset": preset_name}
+    if wind is not None:
+        kw["wind"] = tuple(float(w) for w in wind)
     for task in tasks:
         for kind in kinds:
             made = make(kind, task)
@@ -492,6 +497,8 @@ def score(
                                ci_high=s.success_ci[1])
                 if preset_name is not None:
                     row["preset"] = preset_name
+                if wind is not None:
+                    row["wind"] = " ".join(f"{float(w):g}" for w in wind)
                 for key, (mean, half) in s.metrics.items():
                     row[key], row[key + "_ci"] = mean, half
                 rows.append(row)
@@ -536,11 +543,14 @@ def write_tables(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
         w.writerows(rows)
     versions = sorted({str(r.get("env_version", "v0")) for r in rows}) or [ENV_VERSION]
     presets = sorted({str(r["preset"]) for r in rows if r.get("preset")})
+    winds = sorted({str(r["wind"]) for r in rows if r.get("wind")})
     sets = sorted({str(r.get("evaluation_set", "v0")) for r in rows}) or ["v0"]
     seeded = any(r.get("seeds") not in (None, "") for r in rows)
     md = [
         f"# Controllers on the fixed evaluation sets (env {', '.join(versions)}, "
         + (f"preset {', '.join(presets)}, " if presets else "")
+        + (f"steady wind ({'; '.join(w.replace(' ', ', ') for w in winds)}) m/s north, "
+           "east, down, " if winds else "")
         + f"evaluation set {', '.join(sets)})",
         "",
         f"{cases} cases per task and turbulence level; success with its 95 % Wilson "

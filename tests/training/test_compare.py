@@ -3,6 +3,7 @@ progress line says the time left, and the run is recorded with its command."""
 
 from __future__ import annotations
 
+import csv
 import json
 from pathlib import Path
 
@@ -62,3 +63,23 @@ def test_seeds_flown_in_one_batch_equal_their_separate_runs() -> None:
         evaluate_batch(pol, "Recovery", "light", 2, replicas=0)
     with pytest.raises(ValueError, match="max_envs None"):
         evaluate_batch(pol, "Recovery", "light", 2, replicas=2, max_envs=1)
+
+
+def test_a_steady_wind_is_flown_and_said(tmp_path: Path) -> None:
+    """``--wind`` flies every case in that steady wind (the episodes change, the CSV and
+    the title say which wind); a wind the env refuses is refused before anything runs."""
+    args = ["--tasks", "Landing", "--levels", "none", "--cases", "2", "--controllers",
+            "open", "--no-plots", "--workers", "1"]
+    assert compare.main([*args, "--out", str(tmp_path / "calm")]) == 0
+    assert compare.main([*args, "--out", str(tmp_path / "head"), "--wind", "-8", "0", "0"]) == 0
+    with open(tmp_path / "calm" / "comparison.csv") as f:
+        calm = next(csv.DictReader(f))
+    with open(tmp_path / "head" / "comparison.csv") as f:
+        head = next(csv.DictReader(f))
+    assert "wind" not in calm and head["wind"] == "-8 0 0"
+    # the headwind moves where the open loop's glide meets the ground
+    assert float(head["distance_from_mark"]) != float(calm["distance_from_mark"])
+    assert "steady wind (-8, 0, 0) m/s" in (tmp_path / "head" / "comparison.md").read_text()
+    for bad in (["nan", "0", "0"], ["100", "0", "0"]):
+        with pytest.raises(SystemExit):
+            compare.main([*args, "--out", str(tmp_path / "bad"), "--wind", *bad])
