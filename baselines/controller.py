@@ -211,6 +211,19 @@ def ned_velocity_batch(x: np.ndarray) -> np.ndarray:
     return np.stack([vn, ve, vd], axis=1)
 
 
+def body_to_ned(x: np.ndarray) -> np.ndarray:
+    """The rotation matrices (n, 3, 3) from body to north-east-down axes of states x
+    (n, 13): ``body_to_ned(x) @ x[i, :3]`` is :func:`ned_velocity_batch`'s row i."""
+    sph, cph = np.sin(x[:, S.PHI]), np.cos(x[:, S.PHI])
+    sth, cth = np.sin(x[:, S.THETA]), np.cos(x[:, S.THETA])
+    sps, cps = np.sin(x[:, S.PSI]), np.cos(x[:, S.PSI])
+    return np.stack([
+        np.stack([cth * cps, sph * sth * cps - cph * sps, cph * sth * cps + sph * sps], 1),
+        np.stack([cth * sps, sph * sth * sps + cph * cps, cph * sth * sps - sph * cps], 1),
+        np.stack([-sth, sph * cth, cph * cth], 1),
+    ], axis=1)
+
+
 class StateEstimator:
     """Extended Kalman filters on the nonlinear model for n aircraft at once, each with
     16 states: the 13 of the model and the wind (north, east, down), a random walk of
@@ -237,6 +250,8 @@ class StateEstimator:
         substeps: int = 1,
         radar: bool = False,
         ground_speed: bool = False,
+        wind_walk: float = 0.0,
+        wind_initial: float = 0.0,
     ) -> None:
         self.params = preset(preset_name)
         self.dt = dt
@@ -250,8 +265,10 @@ class StateEstimator:
         # near-perfect sensors: keep the innovation covariance invertible
         floor = 1e-6 * (nominal.noise_std[:15] ** 2 + nominal.bias_std[:15] ** 2)
         self.r_base = np.maximum(var, floor)
+        walk = wind_walk or WIND_WALK
+        self.wind_initial = wind_initial or WIND_INITIAL
         acc = np.array([1.5, 1.5, 1.5, 0.3, 0.3, 0.3, 0.05, 0.05, 0.05, 0.01, 0.01, 0.01, 2.0,
-                        WIND_WALK, WIND_WALK, WIND_WALK_DOWN])
+                        walk, walk, WIND_WALK_DOWN])
         self.Q = np.diag((acc * dt) ** 2)
         self._every = max(1, round(JACOBIAN_PERIOD / dt))
         self.resize(0)
@@ -277,7 +294,8 @@ class StateEstimator:
         x[:, S.XE], x[:, S.YE], x[:, S.ZE], x[:, S.OMEGA] = z[:, 9], z[:, 10], -z[:, 11], z[:, 12]
         self.x[rows] = x
         self.P[rows] = np.diag(np.r_[1, 1, 1, 0.01, 0.01, 0.01, 4, 4, 1, 0.01, 0.01, 0.01, 1.0,
-                                     WIND_INITIAL**2, WIND_INITIAL**2, WIND_INITIAL_DOWN**2])
+                                     self.wind_initial**2, self.wind_initial**2,
+                                     WIND_INITIAL_DOWN**2])
         self._count[rows] = 0
 
     # ----------------------------------------------------------------- the model
@@ -487,6 +505,18 @@ class LQRController:
         the env has one.
     guidance : LandingGuidance, optional
         The landing tasks' guidance constants (default :data:`GUIDANCE`).
+    wind_tau, wind_walk, wind_initial : float
+        For flight in a steady wind (all 0, the shipped design, regulates the inertial
+        body velocities, as in still air). ``wind_tau`` > 0: the gains act on the body
+        velocities relative to the air mass, the inertial ones less a steady wind, the
+        difference between them and the air data low-passed over ``wind_tau`` s.
+        ``wind_walk`` > 0 (EKF): the filter estimates the horizontal wind too, a random
+        walk of that many m/s per second from ``wind_initial`` m/s of uncertainty (0: the
+        shipped filter, which estimates only the vertical wind). Measured on the v1
+        validation split (``results/wind/``): in an 8 m/s headwind or a 6 m/s crosswind
+        they lift Landing's LQR + EKF (wind_walk 0.1, wind_initial 3, wind_tau 20), in
+        still air they cost it a little, and in a tailwind they land too fast over the
+        ground; so they are off by default.
 
     :meth:`from_env` reads all of these from a made env. Raises ValueError for an option
     the env does not accept or a design the LQR cannot make (a control subset that cannot
@@ -513,6 +543,9 @@ class LQRController:
         sensor_noise: float = 1.0,
         radar_altimeter: bool = True,
         guidance: LandingGuidance | None = None,
+        wind_tau: float = 0.0,
+        wind_walk: float = 0.0,
+        wind_initial: float = 0.0,
     ) -> None:
         if estimator not in ("ekf", "none"):
             raise ValueError(f"estimator must be 'ekf' or 'none', got {estimator!r}")
@@ -525,6 +558,11 @@ class LQRController:
             raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
         if guidance is not None and not isinstance(guidance, LandingGuidance):
             raise TypeError(f"guidance must be a LandingGuidance, got {guidance!r}")
+        for name, value in (("wind_tau", wind_tau), ("wind_walk", wind_walk),
+                            ("wind_initial", wind_initial)):
+            if (isinstance(value, bool) or not isinstance(value, (int, float))
+                    or not math.isfinite(value) or value < 0):
+                raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
         opts = EnvOptions(
             task=task,
             preset=preset_name,
@@ -538,6 +576,7 @@ class LQRController:
         )
         self.task = task
         self.options = opts
+        self.wind_tau = float(wind_tau)
         self.controls = opts.control_indices
         self.sched = schedule(
             task, preset_name, dt, None if controls is None else self.controls, actuators
@@ -577,7 +616,8 @@ class LQRController:
         self.estimator = (
             StateEstimator(preset_name, dt, sensors, substeps,
                            radar=self._radar is not None and radar_altimeter,
-                           ground_speed=self._gspeed is not None)
+                           ground_speed=self._gspeed is not None, wind_walk=wind_walk,
+                           wind_initial=wind_initial)
             if estimator == "ekf"
             else None
         )
@@ -665,6 +705,7 @@ class LQRController:
         self._h_agl = np.zeros(n)  # the height above the ground the guidance used
         self._cushion_t = np.zeros(n)  # s since the cushion started
         self._psi_offset = np.zeros(n)
+        self._wind = np.zeros((n, 3))  # the steady wind (north, east, down; heading frame)
         # the engine-out approach plan (ForcedLanding)
         self._started_plan = np.zeros(n, dtype=np.bool_)
         self._speed_started = np.zeros(n, dtype=np.bool_)
@@ -729,6 +770,26 @@ class LQRController:
         if len(rows_old):
             x[rows_old] = est.step(rows_old, z[rows_old], act[rows_old], radar_ok[rows_old])
         return x
+
+    def _air_relative(self, x: np.ndarray, z: np.ndarray, new: np.ndarray) -> np.ndarray:
+        """The states with the body velocities relative to the air mass: the inertial ones
+        less the steady wind, the difference between them and the air data (V, alpha,
+        beta) low-passed over ``wind_tau`` s in the heading frame (restarted at each
+        episode's first step)."""
+        v, a, b = z[:, 0], z[:, 1], z[:, 2]
+        air = np.column_stack([v * np.cos(a) * np.cos(b), v * np.sin(b),
+                               v * np.sin(a) * np.cos(b)])
+        rot = body_to_ned(x)
+        w = np.einsum("nij,nj->ni", rot, x[:, :3] - air)
+        # from the first step's difference (zero with the EKF, which starts from the air
+        # data), a first-order lag: a running mean of the samples instead follows the
+        # turbulence of the first seconds and lost 11 points of the EKF's moderate-
+        # turbulence Landing validation success in still air (0.88 -> 0.77; this: 0.85)
+        k = min(self.dt / self.wind_tau, 1.0)
+        self._wind = np.where(new[:, None], w, self._wind + k * (w - self._wind))
+        out = x.copy()
+        out[:, :3] -= np.einsum("nji,nj->ni", rot, self._wind)
+        return out
 
     def _references(
         self, x: np.ndarray, z: np.ndarray, feat: np.ndarray, radar_ok: np.ndarray
@@ -932,6 +993,8 @@ class LQRController:
             if self._true_state is not None and len(self._true_state) == n:
                 self._psi_offset[new] = self._true_state[new, S.PSI] - z[new, 6]
         x = self._state(z, act, new, radar_ok)
+        if self.wind_tau > 0:
+            x = self._air_relative(x, z, new)
         self._started[:] = True
         v_ref, h_ref, psi_ref, y_ref, om_ref = self._references(x, z, feat, radar_ok)
         k, x_trim, u_trim = self.sched.at_many(v_ref)

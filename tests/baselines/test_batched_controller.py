@@ -138,3 +138,81 @@ def test_evaluate_batch_refuses_a_one_at_a_time_controller() -> None:
 
     with pytest.raises(ValueError, match="does not act on batches"):
         evaluate_batch(Single(), "Stabilize", "none", 1)
+
+
+def test_body_to_ned_is_the_rotation_of_ned_velocity_batch() -> None:
+    from baselines.controller import body_to_ned
+
+    rng = np.random.default_rng(1)
+    x = rng.normal(size=(20, 13)) * np.r_[30, 5, 5, 1, 1, 1, 100, 100, 100, 1, 0.5, 3, 10]
+    rot = body_to_ned(x)
+    np.testing.assert_allclose(np.einsum("nij,nj->ni", rot, x[:, :3]), ned_velocity_batch(x),
+                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(rot @ rot.transpose(0, 2, 1), np.broadcast_to(np.eye(3), rot.shape),
+                               atol=1e-12)
+
+
+def _fly(ctrl: LQRController, wind: tuple[float, float, float], steps: int,
+         **kw: object) -> tuple[LQRController, np.ndarray, float]:
+    """``steps`` steps of Landing in a steady wind, no turbulence: the controller, the
+    last true state and the start's heading offset (true less observed heading)."""
+    import gymnasium as gym
+
+    from alsr_gym.envs.models import observation_scaling
+
+    env = gym.make("ALSR/Landing-v1", wind=wind, turbulence="none", **kw)
+    obs, info = env.reset(seed=5)
+    offset = float(info["state"][11] - observation_scaling(env).decode(obs[None])[0][0, 6])
+    ctrl.reset()
+    for _ in range(steps):
+        ctrl.update_info(info)
+        act, _ = ctrl.predict(obs)
+        obs, _, term, trunc, info = env.step(act)
+        assert not (term or trunc)
+    return ctrl, np.asarray(info["state"], float), offset
+
+
+def _heading_frame(w: np.ndarray, offset: float) -> np.ndarray:
+    """A north-east-down vector in the frame of the observed heading (turned by -offset)."""
+    c, s = math.cos(offset), math.sin(offset)
+    return np.array([c * w[0] + s * w[1], -s * w[0] + c * w[1], w[2]])
+
+
+def test_the_steady_wind_the_controller_subtracts_is_the_winds() -> None:
+    """With ``wind_tau`` the full-state LQR's wind (inertial velocity less the air data,
+    in the frame of the observed heading, which is relative to the start's) is the env's
+    steady wind in that frame; without sensor noise, exactly."""
+    wind = np.array([-8.0, 3.0, 0.0])
+    ctrl, _, offset = _fly(LQRController("Landing", "none", wind_tau=20.0), tuple(wind), 100,
+                           sensor_noise=0.0)
+    assert abs(offset) > 0.01  # a start heading off the reference: the frames differ
+    np.testing.assert_allclose(ctrl._wind[0], _heading_frame(wind, offset), atol=1e-6)
+
+
+def test_the_ekf_estimates_a_crosswind_only_when_asked() -> None:
+    """A 6 m/s crosswind, sensor noise on. With ``wind_walk`` the filter's horizontal wind
+    converges (within 0.5 m/s after 10 s) on the wind its model can see: the ground
+    velocity (GPS axes) less the air velocity turned by the *observed* heading. In
+    straight flight the start's heading offset is indistinguishable from a crosswind, so
+    that is the wind plus the offset's share of the airspeed (about 3 m/s here), not the
+    wind itself. The shipped filter holds the horizontal wind at zero."""
+    from baselines.controller import body_to_ned
+
+    wind = np.array([0.0, 6.0, 0.0])
+    on, x, offset = _fly(LQRController("Landing", "ekf", wind_walk=0.1, wind_initial=3.0),
+                         tuple(wind), 500)
+    off, _, _ = _fly(LQRController("Landing", "ekf"), tuple(wind), 500)
+    rot = body_to_ned(x[None])[0]
+    air_body = x[:3] - rot.T @ wind
+    seen = x.copy()
+    seen[11] -= offset  # the observed heading
+    apparent = ned_velocity_batch(x[None])[0] - body_to_ned(seen[None])[0] @ air_body
+    np.testing.assert_allclose(on.estimator.x[0, 13:15], apparent[:2], atol=0.5)
+    assert np.hypot(*off.estimator.x[0, 13:15]) < 0.05
+
+
+@pytest.mark.parametrize("kw", [{"wind_tau": -1.0}, {"wind_walk": float("nan")},
+                                {"wind_initial": True}])
+def test_wind_options_must_be_finite_and_not_negative(kw: dict) -> None:
+    with pytest.raises(ValueError, match="must be a finite number >= 0"):
+        LQRController("Landing", "ekf", **kw)
