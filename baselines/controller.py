@@ -470,6 +470,17 @@ def _ekf_rows(x: np.ndarray, P: np.ndarray, phi: np.ndarray, Q: np.ndarray, z: n
                     pp[c, d] = pp[c, d] - kc * ph[d] - mc * k[d] + rk * k[d]
 
 
+# The designs for a steady wind, (wind_tau s, wind_walk m/s per s, wind_initial m/s) of
+# LQRController, by task (the LQR + EKF only). Landing, on 100 v1 validation cases per
+# level (light / moderate, results/wind/): in an 8 m/s headwind 0.83 / 0.72 -> 0.88 / 0.78,
+# a 5 m/s tailwind 0.68 / 0.45 -> 0.76 / 0.41, a 6 m/s crosswind 0.41 / 0.41 -> 0.96 / 0.87;
+# in still air 0.970 / 0.853 -> 0.970 / 0.830 on 300 cases (37 of the 300 moderate ones
+# changed, 22 lost and 15 won: sign test p = 0.32). ForcedLanding keeps the still-air
+# design: its energy plan uses still-air glide ratios, and the same settings cost it 4 / 6
+# points in still air; the full-state LQR keeps it too (0.96 / 0.91 -> 0.93 / 0.78 in
+# still air with wind_tau 20: its wind starts from the first step's gust).
+WIND_DESIGN: dict[str, tuple[float, float, float]] = {"Landing": (20.0, 0.1, 3.0)}
+
 # The wind's random walk (m/s per s) and its initial uncertainty (m/s). The vertical
 # wind is estimated (the sink rate is inertial, the angle of attack air-relative: a
 # vertical gust is their difference); on the Landing validation cases it lifts the
@@ -477,7 +488,9 @@ def _ekf_rows(x: np.ndarray, P: np.ndarray, phi: np.ndarray, Q: np.ndarray, z: n
 # the observed heading is relative to the episode's reference heading, unknown to the
 # filter, and in straight flight a heading offset and a crosswind explain the GPS track
 # equally; estimating it broke Recovery (random reference headings) and did not help
-# Landing.
+# Landing in still air (WIND_DESIGN estimates it for Landing in a steady wind: the
+# estimate is then the wind plus the heading offset's share of the airspeed, the wind
+# the filter's model can see, and the flight consistent with it).
 WIND_WALK = 0.0
 WIND_INITIAL = 1e-3
 WIND_WALK_DOWN = 3.0
@@ -505,18 +518,16 @@ class LQRController:
         the env has one.
     guidance : LandingGuidance, optional
         The landing tasks' guidance constants (default :data:`GUIDANCE`).
-    wind_tau, wind_walk, wind_initial : float
-        For flight in a steady wind (all 0, the shipped design, regulates the inertial
-        body velocities, as in still air). ``wind_tau`` > 0: the gains act on the body
-        velocities relative to the air mass, the inertial ones less a steady wind, the
-        difference between them and the air data low-passed over ``wind_tau`` s.
-        ``wind_walk`` > 0 (EKF): the filter estimates the horizontal wind too, a random
-        walk of that many m/s per second from ``wind_initial`` m/s of uncertainty (0: the
-        shipped filter, which estimates only the vertical wind). Measured on the v1
-        validation split (``results/wind/``): in an 8 m/s headwind or a 6 m/s crosswind
-        they lift Landing's LQR + EKF (wind_walk 0.1, wind_initial 3, wind_tau 20), in
-        still air they cost it a little, and in a tailwind they land too fast over the
-        ground; so they are off by default.
+    wind_tau, wind_walk, wind_initial : float, optional
+        Flight in a steady wind (default: the task's :data:`WIND_DESIGN` with the EKF, 0
+        otherwise). ``wind_tau`` > 0: the gains act on the body velocities relative to
+        the air mass (the inertial ones less a steady wind: the difference between them
+        and the air data, low-passed over ``wind_tau`` s), and the Landing flare slows
+        through the air by the tailwind (its limit is on the ground speed); 0 regulates
+        the inertial body velocities, as in still air. ``wind_walk`` > 0 (EKF): the
+        filter estimates the horizontal wind too, a random walk of that many m/s per
+        second from ``wind_initial`` m/s of uncertainty; 0 estimates the vertical wind
+        alone.
 
     :meth:`from_env` reads all of these from a made env. Raises ValueError for an option
     the env does not accept or a design the LQR cannot make (a control subset that cannot
@@ -543,9 +554,9 @@ class LQRController:
         sensor_noise: float = 1.0,
         radar_altimeter: bool = True,
         guidance: LandingGuidance | None = None,
-        wind_tau: float = 0.0,
-        wind_walk: float = 0.0,
-        wind_initial: float = 0.0,
+        wind_tau: float | None = None,
+        wind_walk: float | None = None,
+        wind_initial: float | None = None,
     ) -> None:
         if estimator not in ("ekf", "none"):
             raise ValueError(f"estimator must be 'ekf' or 'none', got {estimator!r}")
@@ -558,11 +569,17 @@ class LQRController:
             raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
         if guidance is not None and not isinstance(guidance, LandingGuidance):
             raise TypeError(f"guidance must be a LandingGuidance, got {guidance!r}")
-        for name, value in (("wind_tau", wind_tau), ("wind_walk", wind_walk),
-                            ("wind_initial", wind_initial)):
-            if (isinstance(value, bool) or not isinstance(value, (int, float))
+        design = dict(zip(("wind_tau", "wind_walk", "wind_initial"),
+                          WIND_DESIGN.get(task, (0.0, 0.0, 0.0)) if estimator == "ekf"
+                          else (0.0, 0.0, 0.0), strict=True))
+        given = {"wind_tau": wind_tau, "wind_walk": wind_walk, "wind_initial": wind_initial}
+        for name, value in given.items():
+            if value is None:
+                given[name] = design[name]
+            elif (isinstance(value, bool) or not isinstance(value, (int, float))
                     or not math.isfinite(value) or value < 0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+        wind_tau, wind_walk, wind_initial = (float(given[k]) for k in given)
         opts = EnvOptions(
             task=task,
             preset=preset_name,
@@ -856,7 +873,14 @@ class LQRController:
         if g.flare_rate > 0:
             v_ref = np.where(fl, z[:, 0], approach)  # the attitude flare: the speed flown
         else:
-            v_ref = np.where(fl, approach + ramp * (g.flare_speed - approach), approach)
+            flare_speed = g.flare_speed
+            if self.wind_tau > 0:
+                # in a tailwind, as much slower through the air: the touchdown's limit is
+                # on the ground speed
+                tail = (self._wind[:, 0] * np.cos(x[:, S.PSI])
+                        + self._wind[:, 1] * np.sin(x[:, S.PSI]))
+                flare_speed = g.flare_speed - np.maximum(tail, 0.0)
+            v_ref = np.where(fl, approach + ramp * (flare_speed - approach), approach)
         # the approach path aims short of the mark by the flare's float
         h_path = np.maximum(slope * np.maximum(to_go - g.aim_short, 0.0)
                             + g.flare_height * 0.5, g.flare_height * 0.5)
@@ -1058,5 +1082,5 @@ class LQRController:
         return (action[0] if single else action), state
 
 
-__all__ = ["ATTITUDE_ERROR_LIMIT", "GUIDANCE", "NZ", "LQRController", "LandingGuidance",
-           "StateEstimator", "ekf_predict_update"]
+__all__ = ["ATTITUDE_ERROR_LIMIT", "GUIDANCE", "NZ", "WIND_DESIGN", "LQRController",
+           "LandingGuidance", "StateEstimator", "body_to_ned", "ekf_predict_update"]

@@ -189,19 +189,21 @@ def test_the_steady_wind_the_controller_subtracts_is_the_winds() -> None:
     np.testing.assert_allclose(ctrl._wind[0], _heading_frame(wind, offset), atol=1e-6)
 
 
-def test_the_ekf_estimates_a_crosswind_only_when_asked() -> None:
+def test_the_ekf_estimates_a_crosswind_where_its_design_says() -> None:
     """A 6 m/s crosswind, sensor noise on. With ``wind_walk`` the filter's horizontal wind
     converges (within 0.5 m/s after 10 s) on the wind its model can see: the ground
     velocity (GPS axes) less the air velocity turned by the *observed* heading. In
     straight flight the start's heading offset is indistinguishable from a crosswind, so
     that is the wind plus the offset's share of the airspeed (about 3 m/s here), not the
-    wind itself. The shipped filter holds the horizontal wind at zero."""
+    wind itself. With ``wind_walk`` and ``wind_initial`` 0 the filter holds the horizontal wind at
+    zero."""
     from baselines.controller import body_to_ned
 
     wind = np.array([0.0, 6.0, 0.0])
     on, x, offset = _fly(LQRController("Landing", "ekf", wind_walk=0.1, wind_initial=3.0),
                          tuple(wind), 500)
-    off, _, _ = _fly(LQRController("Landing", "ekf"), tuple(wind), 500)
+    off, _, _ = _fly(LQRController("Landing", "ekf", wind_tau=0.0, wind_walk=0.0,
+                                   wind_initial=0.0), tuple(wind), 500)
     rot = body_to_ned(x[None])[0]
     air_body = x[:3] - rot.T @ wind
     seen = x.copy()
@@ -216,3 +218,19 @@ def test_the_ekf_estimates_a_crosswind_only_when_asked() -> None:
 def test_wind_options_must_be_finite_and_not_negative(kw: dict) -> None:
     with pytest.raises(ValueError, match="must be a finite number >= 0"):
         LQRController("Landing", "ekf", **kw)
+
+
+def test_the_wind_design_is_landings_ekfs_alone() -> None:
+    """WIND_DESIGN is the default of the LQR + EKF on Landing; the full-state LQR and the
+    other tasks fly the still-air design unless asked; an explicit 0 turns it off."""
+    from baselines.controller import WIND_DESIGN
+
+    tau, walk, initial = WIND_DESIGN["Landing"]
+    ekf = LQRController("Landing", "ekf")
+    assert ekf.wind_tau == tau and ekf.estimator is not None
+    assert ekf.estimator.Q[13, 13] == pytest.approx((walk * ekf.dt) ** 2)
+    assert ekf.estimator.wind_initial == initial
+    assert LQRController("Landing", "none").wind_tau == 0.0
+    assert LQRController("Landing", "ekf", wind_tau=0.0).wind_tau == 0.0
+    fl = LQRController("ForcedLanding", "ekf")
+    assert fl.wind_tau == 0.0 and fl.estimator is not None and fl.estimator.Q[13, 13] == 0.0
