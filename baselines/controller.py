@@ -473,12 +473,13 @@ def _ekf_rows(x: np.ndarray, P: np.ndarray, phi: np.ndarray, Q: np.ndarray, z: n
 # The designs for a steady wind, (wind_tau s, wind_walk m/s per s, wind_initial m/s) of
 # LQRController, by task (the LQR + EKF only). Landing, on 100 v1 validation cases per
 # level (light / moderate, results/wind/): in an 8 m/s headwind 0.83 / 0.72 -> 0.88 / 0.78,
-# a 5 m/s tailwind 0.68 / 0.45 -> 0.76 / 0.41, a 6 m/s crosswind 0.41 / 0.41 -> 0.96 / 0.87;
+# a 5 m/s tailwind 0.68 / 0.45 -> 0.76 / 0.41, a 6 m/s crosswind 0.41 / 0.41 -> 0.96 / 0.88;
 # in still air 0.970 / 0.853 -> 0.970 / 0.830 on 300 cases (37 of the 300 moderate ones
 # changed, 22 lost and 15 won: sign test p = 0.32). ForcedLanding keeps the still-air
 # design: its energy plan uses still-air glide ratios, and the same settings cost it 4 / 6
-# points in still air; the full-state LQR keeps it too (0.96 / 0.91 -> 0.93 / 0.78 in
-# still air with wind_tau 20: its wind starts from the first step's gust).
+# points in still air; the full-state LQR keeps it too (0.96 / 0.91 -> 0.94 / 0.80 in
+# still air with wind_tau 20, 0.96 / 0.93 -> 0.81 / 0.61 in the crosswind: its wind
+# starts from the first step's gust, the EKF's from zero). `python -m baselines.wind`.
 WIND_DESIGN: dict[str, tuple[float, float, float]] = {"Landing": (20.0, 0.1, 3.0)}
 
 # The wind's random walk (m/s per s) and its initial uncertainty (m/s). The vertical
