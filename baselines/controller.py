@@ -33,9 +33,11 @@ Guidance (classical, on top of the SAS, giving the references it tracks):
 
 The state comes from the true state (``estimator="none"``, via ``update_info``) or from
 an extended Kalman filter (:class:`StateEstimator`) that knows about wind: it estimates the
-vertical wind with the 13 states, predicts by integrating the nonlinear model in that
-wind with the measured actuator positions, and fuses the air data, attitude, GPS, sink
-rate, ground speed and, on the landing tasks, the radar altimeter. The controller acts on
+vertical wind (on Landing the horizontal wind too, :data:`WIND_DESIGN`) with the 13
+states, predicts by integrating the nonlinear model in that wind with the measured
+actuator positions, and fuses the air data, attitude, GPS, sink rate, ground speed and,
+on the landing tasks, the radar altimeter. In a steady wind Landing's LQR + EKF acts on
+the air-relative body velocities (``wind_tau``). The controller acts on
 one aircraft or on a batch (``predict`` on (n, k) observations: one independent
 controller per row, restarted where ``episode_start`` is set), so a whole evaluation set
 or a residual agent's training batch flies through one call per step.
@@ -227,7 +229,9 @@ def body_to_ned(x: np.ndarray) -> np.ndarray:
 class StateEstimator:
     """Extended Kalman filters on the nonlinear model for n aircraft at once, each with
     16 states: the 13 of the model and the wind (north, east, down), a random walk of
-    :data:`WIND_WALK` (horizontal) and :data:`WIND_WALK_DOWN` (vertical) m/s per second.
+    ``wind_walk`` (horizontal, default :data:`WIND_WALK`) and :data:`WIND_WALK_DOWN`
+    (vertical) m/s per second, from ``wind_initial`` (default :data:`WIND_INITIAL`) and
+    :data:`WIND_INITIAL_DOWN` m/s of uncertainty.
 
     Measurements (16): y (13), the sink rate, the ground speed (where the task observes
     it: ``ground_speed``) and the radar altimeter's slant range h / (cos phi cos theta)
