@@ -574,17 +574,19 @@ class LQRController:
             raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")
         if guidance is not None and not isinstance(guidance, LandingGuidance):
             raise TypeError(f"guidance must be a LandingGuidance, got {guidance!r}")
-        design = dict(zip(("wind_tau", "wind_walk", "wind_initial"),
-                          WIND_DESIGN.get(task, (0.0, 0.0, 0.0)) if estimator == "ekf"
-                          else (0.0, 0.0, 0.0), strict=True))
-        given = {"wind_tau": wind_tau, "wind_walk": wind_walk, "wind_initial": wind_initial}
-        for name, value in given.items():
+        design = (WIND_DESIGN.get(task, (0.0, 0.0, 0.0)) if estimator == "ekf"
+                  else (0.0, 0.0, 0.0))
+        wind: list[float] = []
+        for name, value, default in zip(("wind_tau", "wind_walk", "wind_initial"),
+                                        (wind_tau, wind_walk, wind_initial), design,
+                                        strict=True):
             if value is None:
-                given[name] = design[name]
+                value = default
             elif (isinstance(value, bool) or not isinstance(value, (int, float))
                     or not math.isfinite(value) or value < 0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
-        wind_tau, wind_walk, wind_initial = (float(given[k]) for k in given)
+            wind.append(float(value))
+        wind_tau, wind_walk, wind_initial = wind
         opts = EnvOptions(
             task=task,
             preset=preset_name,

@@ -60,7 +60,8 @@ def study(cases: int, progress: bool = True) -> list[dict[str, Any]]:
             for name, kw in variants(t, e).items() for wname, w in WINDS.items()]
     t0 = time.perf_counter()
     for k, (task, est, name, kw, wname, wind) in enumerate(jobs):
-        ctrl = LQRController(task, est, **kw)
+        ctrl = LQRController(task, est, wind_tau=kw.get("wind_tau"),
+                             wind_walk=kw.get("wind_walk"), wind_initial=kw.get("wind_initial"))
         res = evaluate_batch(ctrl, task, LEVELS, cases, env_kwargs={"wind": wind},
                              set_version="v1", split="validation")
         success = np.array([r["success"] for r in res], float).reshape(len(LEVELS), cases)
