@@ -807,8 +807,9 @@ class LQRController:
         w = np.einsum("nij,nj->ni", rot, x[:, :3] - air)
         # from the first step's difference (zero with the EKF, which starts from the air
         # data), a first-order lag: a running mean of the samples instead follows the
-        # turbulence of the first seconds and lost 11 points of the EKF's moderate-
-        # turbulence Landing validation success in still air (0.88 -> 0.77; this: 0.85)
+        # turbulence of the first seconds (the LQR + EKF on Landing without the filter's
+        # horizontal wind, moderate turbulence, still air, 100 validation cases: 0.77
+        # against this lag's 0.85 and the still-air design's 0.88)
         k = min(self.dt / self.wind_tau, 1.0)
         self._wind = np.where(new[:, None], w, self._wind + k * (w - self._wind))
         out = x.copy()
