@@ -132,6 +132,12 @@ class LandingGuidance:
     weave_angle: float = 0.0  # rad
     weave_floor: float = 60.0  # m
     weave_margin: float = 0.1
+    # the engine-out plan in the wind (wind_plan > 0, with the stretch and wind_tau > 0):
+    # the glide ratios over the ground in wind_plan times the lagged horizontal wind
+    # estimate (the tail component along the track speeds the ground, the cross one
+    # costs it the crab's share), and the heading crabbed into the wind so that the track
+    # holds the wanted direction (0: the still-air ratios, the heading on the track)
+    wind_plan: float = 0.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -141,11 +147,11 @@ class LandingGuidance:
         if (self.flare_tau_min <= 0 or self.approach_speed <= 0 or self.flare_height < 0
                 or self.flare_time < 0 or self.flare_ramp < 0 or self.speed_rate < 0
                 or self.flare_rate < 0 or self.stretch_angle < 0 or self.turn_rate <= 0
-                or not 0 <= self.weave_angle < math.pi / 2):
+                or not 0 <= self.weave_angle < math.pi / 2 or self.wind_plan < 0):
             raise ValueError("LandingGuidance: flare_tau_min and approach_speed must be > 0; "
-                             "flare_height, flare_time, flare_ramp, speed_rate, flare_rate "
-                             "and stretch_angle >= 0; turn_rate > 0; weave_angle in "
-                             "[0, pi/2)")
+                             "flare_height, flare_time, flare_ramp, speed_rate, flare_rate, "
+                             "stretch_angle and wind_plan >= 0; turn_rate > 0; weave_angle "
+                             "in [0, pi/2)")
 
 
 # the guidance of each landing task (tuned on the validation split, see baselines.tune)
@@ -162,7 +168,7 @@ GUIDANCE: dict[str, LandingGuidance] = {
     # results/lqr/guidance_forcedlanding.json (90 / 53 % there; 85 / 52 % on 100 cases),
     # then S-turns, stretch_speed 35 m/s and turn_rate 0.19 rad/s, chosen by hand probes
     # and two 7-constant studies (results/lqr/sturns/: 89 / 66 % on 600 validation cases
-    # per level, from 83 / 57 %)
+    # per level, from 83 / 57 %); the plan in the estimated wind (results/wind/)
     "ForcedLanding": LandingGuidance(
         approach_speed=38.93, aim_short=114.8, flare_time=1.783, flare_height=22.7,
         flare_pitch=0.04161, flare_rate=0.6991, speed_rate=2.177, dive_height=82.01,
@@ -170,7 +176,7 @@ GUIDANCE: dict[str, LandingGuidance] = {
         stretch_speed=35.0, turn_rate=0.19, final_height=21.3,
         flare_collective=0.03996, flare_ramp=0.1444, cushion_height=4.393,
         flare_sink_gain=0.1117, flare_tau_min=1.359,
-        weave_angle=0.35, weave_floor=40.0, weave_margin=0.0,
+        weave_angle=0.35, weave_floor=40.0, weave_margin=0.0, wind_plan=1.0,
     ),
 }
 
@@ -199,6 +205,37 @@ _FD_STEP = 1e-6  # relative step of the Jacobians' central differences (as linea
 def _wrap(a: np.ndarray) -> np.ndarray:
     """Angles wrapped to [-pi, pi)."""
     return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def wind_components(wind: np.ndarray, track: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The horizontal wind of each row ((n, 3), north, east, down) along a track direction
+    ((n,), rad from north) and across it (positive to the track's right): (tail, cross)."""
+    c, s = np.cos(track), np.sin(track)
+    return wind[:, 0] * c + wind[:, 1] * s, wind[:, 1] * c - wind[:, 0] * s
+
+
+def ground_glide_ratios(speed: np.ndarray, ratio: np.ndarray, wind: np.ndarray,
+                        track: np.ndarray) -> np.ndarray:
+    """The still-air glides (airspeed ``speed`` (m,), glide ratio ``ratio`` (m,)) flown
+    along ``track`` (n,) in the horizontal ``wind`` (n, 3): their ratios over the ground
+    (n, m), the ground speed along the track over the sink. The heading crabs into the
+    cross wind, which costs the track its share of the horizontal airspeed (held to a
+    tenth of it at least); the vertical wind is left out."""
+    slope = np.sqrt(1.0 + ratio**2)
+    v_h, sink = speed * ratio / slope, speed / slope
+    tail, cross = wind_components(wind, track)
+    along = np.sqrt(np.maximum(v_h**2 - cross[:, None]**2, (0.1 * v_h) ** 2)) + tail[:, None]
+    return np.maximum(along, 0.0) / sink
+
+
+def _rows_interp(x: np.ndarray, xp: np.ndarray, fp: np.ndarray) -> np.ndarray:
+    """np.interp row by row: x (n,), xp (n, m) non-decreasing in each row, fp (m,)."""
+    m = xp.shape[1]
+    k = np.clip((xp <= x[:, None]).sum(axis=1) - 1, 0, m - 2)
+    x0 = np.take_along_axis(xp, k[:, None], axis=1)[:, 0]
+    x1 = np.take_along_axis(xp, k[:, None] + 1, axis=1)[:, 0]
+    f = np.clip((x - x0) / np.maximum(x1 - x0, 1e-12), 0.0, 1.0)
+    return fp[k] + f * (fp[k + 1] - fp[k])
 
 
 def ned_velocity_batch(x: np.ndarray) -> np.ndarray:
@@ -484,7 +521,16 @@ def _ekf_rows(x: np.ndarray, P: np.ndarray, phi: np.ndarray, Q: np.ndarray, z: n
 # points in still air; the full-state LQR keeps it too (0.96 / 0.91 -> 0.94 / 0.80 in
 # still air with wind_tau 20, 0.96 / 0.93 -> 0.81 / 0.61 in the crosswind: its wind
 # starts from the first step's gust, the EKF's from zero). `python -m baselines.wind`.
-WIND_DESIGN: dict[str, tuple[float, float, float]] = {"Landing": (20.0, 0.1, 3.0)}
+WIND_DESIGN: dict[str, tuple[float, float, float]] = {
+    "Landing": (20.0, 0.1, 3.0), "ForcedLanding": (20.0, 0.1, 3.0)}
+# The tasks whose LQR + EKF take the air-relative body velocities with the filter's own
+# horizontal wind estimate (it converges in about 5 s) instead of the 20 s lag of the
+# difference between the inertial velocity and the air data: ForcedLanding's energy plan
+# flies airspeeds in the wind it estimates, and with the lag's slow start the airspeed
+# flown and the plan's disagree for the first 20-30 s (validation, 100 cases per level,
+# light / moderate, an 8 m/s headwind: 51 / 43 % with the lag, 89 / 69 % with the
+# filter's estimate). Landing keeps the lag it was chosen with.
+FILTER_AIR_WIND = ("ForcedLanding",)
 
 # The wind's random walk (m/s per s) and its initial uncertainty (m/s). The vertical
 # wind is estimated (the sink rate is inertial, the angle of attack air-relative: a
@@ -601,6 +647,12 @@ class LQRController:
         self.task = task
         self.options = opts
         self.wind_tau = float(wind_tau)
+        # the filter estimates the horizontal wind (the engine-out plan's wind, wind_plan)
+        self._ekf_wind = estimator == "ekf" and wind_walk > 0
+        self._heading_from_mark = estimator == "ekf" and task == "ForcedLanding"
+        # the body velocities relative to the air: less the filter's horizontal wind
+        # estimate (FILTER_AIR_WIND), else less the lagged one
+        self._air_from_filter = self._ekf_wind and task in FILTER_AIR_WIND
         self.controls = opts.control_indices
         self.sched = schedule(
             task, preset_name, dt, None if controls is None else self.controls, actuators
@@ -729,6 +781,7 @@ class LQRController:
         self._h_agl = np.zeros(n)  # the height above the ground the guidance used
         self._cushion_t = np.zeros(n)  # s since the cushion started
         self._psi_offset = np.zeros(n)
+        self._mark_heading = np.zeros(n)  # ForcedLanding: the start's heading (on the mark)
         self._wind = np.zeros((n, 3))  # the steady wind (north, east, down; heading frame)
         # the engine-out approach plan (ForcedLanding)
         self._started_plan = np.zeros(n, dtype=np.bool_)
@@ -795,6 +848,17 @@ class LQRController:
             x[rows_old] = est.step(rows_old, z[rows_old], act[rows_old], radar_ok[rows_old])
         return x
 
+    def _filter_wind(self) -> np.ndarray:
+        """The filter's horizontal wind estimate (n, 3) in the heading frame (north and
+        east of the filter's frame turned by the start's heading where it flies the true
+        one; down 0)."""
+        assert self.estimator is not None
+        w_n, w_e = self.estimator.x[:, 13], self.estimator.x[:, 14]
+        c, s = np.cos(self._mark_heading), np.sin(self._mark_heading)
+        if not self._heading_from_mark:
+            c, s = np.ones(self._n), np.zeros(self._n)
+        return np.column_stack([w_n * c + w_e * s, w_e * c - w_n * s, np.zeros(self._n)])
+
     def _air_relative(self, x: np.ndarray, z: np.ndarray, new: np.ndarray) -> np.ndarray:
         """The states with the body velocities relative to the air mass: the inertial ones
         less the steady wind, the difference between them and the air data (V, alpha,
@@ -812,8 +876,12 @@ class LQRController:
         # against this lag's 0.85 and the still-air design's 0.88)
         k = min(self.dt / self.wind_tau, 1.0)
         self._wind = np.where(new[:, None], w, self._wind + k * (w - self._wind))
+        wind = self._wind
+        if self._air_from_filter and self._ekf_wind:
+            wind = self._filter_wind()
+            wind[:, 2] = self._wind[:, 2]
         out = x.copy()
-        out[:, :3] -= np.einsum("nji,nj->ni", rot, self._wind)
+        out[:, :3] -= np.einsum("nji,nj->ni", rot, wind)
         return out
 
     def _references(
@@ -929,18 +997,51 @@ class LQRController:
             self._holding[new] = False
             self._started_plan[new] = True
         lo, hi = self._glide_ratio[0], self._glide_ratio[-1]
+        in_wind = g.wind_plan > 0 and (self._ekf_wind or self.wind_tau > 0)
         if g.stretch_angle > 0:
             dist = np.hypot(to_go, cross)
             # the energy height over the approach glide: the speed above approach_speed
             # is height the glide still has to lose
             v = np.maximum(np.linalg.norm(x[:, :3], axis=1), 1.0)
             h_energy = h + (v**2 - g.approach_speed**2) / (2 * 9.81)
-            ratio = np.clip((dist - g.aim_short) / np.maximum(h_energy - g.flare_height, 1.0),
-                            lo, hi)
             # the bearing to the mark, relative to the start's heading reference
             bearing = np.arctan2(cross, to_go) - self._plan_bearing
-            reach = np.interp(g.stretch_speed or g.approach_speed, self._glide_speed,
-                              self._glide_ratio)
+            # the wind: the filter's horizontal estimate where it makes one, else the
+            # lagged difference between the inertial velocity and the air data
+            if self._ekf_wind:
+                assert self.estimator is not None
+                wind = g.wind_plan * self._filter_wind()
+            else:
+                wind = g.wind_plan * self._wind
+            if in_wind:
+                # the glides' ratios over the ground towards the mark, in the wind
+                table = np.maximum.accumulate(ground_glide_ratios(
+                    self._glide_speed, self._glide_ratio, wind, bearing), axis=1)
+                lo, hi = table[:, 0], table[:, -1]
+            ratio = np.clip((dist - g.aim_short) / np.maximum(h_energy - g.flare_height, 1.0),
+                            lo, hi)
+            speeds = self._glide_speed
+
+            def ratio_at(speed: float) -> np.ndarray | float:
+                if not in_wind:
+                    return float(np.interp(speed, speeds, self._glide_ratio))
+                k = int(np.clip(np.searchsorted(speeds, speed) - 1, 0, len(speeds) - 2))
+                f = float(np.clip((speed - speeds[k]) / (speeds[k + 1] - speeds[k]), 0, 1))
+                return table[:, k] + f * (table[:, k + 1] - table[:, k])
+
+            def heading_for(track: np.ndarray) -> np.ndarray:
+                # the heading whose track is ``track``: crabbed into the cross wind
+                if not in_wind:
+                    return track
+                _, across = wind_components(wind, track)
+                return track - np.arcsin(np.clip(across / v, -0.5, 0.5))
+
+            reach = ratio_at(g.stretch_speed or g.approach_speed)
+            if in_wind:
+                # a tailwind does not lengthen the stretch (the turn back ends it closer to
+                # the mark than its still-air reach counts; chosen on the validation split)
+                reach = np.minimum(reach, np.interp(g.stretch_speed or g.approach_speed,
+                                                    speeds, self._glide_ratio))
             # the turn back to the mark takes |heading error| / turn_rate, at the sink of
             # the glide: end the stretch when the glide reaches from where that turn ends
             back = np.abs(_wrap(bearing - x[:, S.PSI]))
@@ -953,17 +1054,19 @@ class LQRController:
             self._stretching = stretch
             # the stretching leg is stretch_angle off the bearing to the mark
             want = bearing + np.where(stretch, self._plan_side * g.stretch_angle, 0.0)
+            want = heading_for(want)
             if g.weave_angle > 0:
                 # S-turns while still high off the stretch: the side flips once the
                 # heading is within 3 deg of its swing
-                r_floor = np.interp(g.approach_speed, self._glide_speed, self._glide_ratio)
+                r_floor = ratio_at(g.approach_speed)
                 high = ((dist - g.aim_short) / np.maximum(h_energy - g.flare_height, 1.0)
                         < r_floor - g.weave_margin)
                 weave = ~stretch & high & (h > g.weave_floor)
-                swing = bearing + self._weave_side * g.weave_angle
+                swing = heading_for(bearing + self._weave_side * g.weave_angle)
                 flip = weave & (np.abs(_wrap(swing - x[:, S.PSI])) < 3 * _DEG)
                 self._weave_side = np.where(flip, -self._weave_side, self._weave_side)
-                want = np.where(weave, bearing + self._weave_side * g.weave_angle, want)
+                want = np.where(weave, heading_for(bearing + self._weave_side * g.weave_angle),
+                                want)
             # an outer loop on the heading: a coordinated turn's bank, proportional to the
             # heading error, at most the bank of a turn at turn_rate, moving 10 deg/s at
             # most; wings level in the flare, its heading held from its start
@@ -986,9 +1089,15 @@ class LQRController:
         # no slower than approach_speed, nor than dive_speed below dive_height: the flare
         # needs the speed it trades for lift
         floor = np.where(h < g.dive_height, g.dive_speed, g.approach_speed)
-        speed = np.minimum(
-            np.maximum(np.interp(ratio, self._glide_ratio, self._glide_speed), floor),
-            np.maximum(g.speed_max, floor))
+        if g.stretch_angle > 0 and in_wind:
+            # in a tailwind as much slower through the air (the touchdown's limit is on
+            # the ground speed)
+            tail, _ = wind_components(wind, bearing)
+            floor = floor - np.maximum(tail, 0.0)
+        glide = (_rows_interp(ratio, table, self._glide_speed)
+                 if g.stretch_angle > 0 and in_wind
+                 else np.interp(ratio, self._glide_ratio, self._glide_speed))
+        speed = np.minimum(np.maximum(glide, floor), np.maximum(g.speed_max, floor))
         if g.stretch_angle <= 0:
             # the cross-track error shrinks in proportion to the distance to go
             wanted = self._plan_cross * np.clip(to_go / self._plan_to_go, 0.0, 1.0)
@@ -1024,7 +1133,21 @@ class LQRController:
             self._u_env_trim[new] = act[new]
             if self._true_state is not None and len(self._true_state) == n:
                 self._psi_offset[new] = self._true_state[new, S.PSI] - z[new, 6]
-        x = self._state(z, act, new, radar_ok)
+        if self._heading_from_mark:
+            # the engine-out start heads for the mark: its bearing at the first step is the
+            # reference the observed heading is relative to, so the filter flies the true
+            # heading, consistent with the GPS track (else a wind estimate takes up the
+            # offset's share of the airspeed across the track, turning with the heading)
+            to_go = feat[:, self._feature["distance to go (north)"]]
+            cross = feat[:, self._feature["cross-track error"]]
+            self._mark_heading[new] = np.arctan2(cross[new], to_go[new])
+            z = z.copy()
+            z[:, 6] += self._mark_heading
+            x = self._state(z, act, new, radar_ok)
+            x[:, S.PSI] -= self._mark_heading
+            z[:, 6] -= self._mark_heading
+        else:
+            x = self._state(z, act, new, radar_ok)
         if self.wind_tau > 0:
             x = self._air_relative(x, z, new)
         self._started[:] = True
