@@ -153,15 +153,16 @@ def test_body_to_ned_is_the_rotation_of_ned_velocity_batch() -> None:
 
 
 def _fly(ctrl: LQRController, wind: tuple[float, float, float], steps: int,
+         task: str = "Landing", seed: int = 5,
          **kw: object) -> tuple[LQRController, np.ndarray, float]:
-    """``steps`` steps of Landing in a steady wind, no turbulence: the controller, the
+    """``steps`` steps of ``task`` in a steady wind, no turbulence: the controller, the
     last true state and the start's heading offset (true less observed heading)."""
     import gymnasium as gym
 
     from alsr_gym.envs.models import observation_scaling
 
-    env = gym.make("ALSR/Landing-v1", wind=wind, turbulence="none", **kw)
-    obs, info = env.reset(seed=5)
+    env = gym.make(f"ALSR/{task}-v1", wind=wind, turbulence="none", **kw)
+    obs, info = env.reset(seed=seed)
     offset = float(info["state"][11] - observation_scaling(env).decode(obs[None])[0][0, 6])
     ctrl.reset()
     for _ in range(steps):
@@ -211,6 +212,20 @@ def test_the_ekf_estimates_a_crosswind_where_its_design_says() -> None:
     apparent = ned_velocity_batch(x[None])[0] - body_to_ned(seen[None])[0] @ air_body
     np.testing.assert_allclose(on.estimator.x[0, 13:15], apparent[:2], atol=0.5)
     assert np.hypot(*off.estimator.x[0, 13:15]) < 0.05
+
+
+def test_the_forced_landing_filter_estimates_the_wind_itself() -> None:
+    """ForcedLanding starts heading for the mark, so the filter flies the true heading (the
+    start's bearing to the mark added to the observed one) and its horizontal wind, turned
+    into the frame of the observed heading, converges on the env's steady wind in that
+    frame (within 0.5 m/s after 10 s; sensor noise on), not on the wind plus the heading
+    offset's share of the airspeed that the Landing filter sees."""
+    wind = np.array([0.0, 6.0, 0.0])
+    ctrl, _, offset = _fly(LQRController("ForcedLanding", "ekf"), tuple(wind), 500,
+                           task="ForcedLanding", seed=0)
+    assert abs(offset) > 0.02  # the start's heading off north: the frames differ
+    np.testing.assert_allclose(ctrl._filter_wind()[0, :2], _heading_frame(wind, offset)[:2],
+                               atol=0.5)
 
 
 @pytest.mark.parametrize("kw", [{"wind_tau": -1.0}, {"wind_walk": float("nan")},
