@@ -26,20 +26,27 @@ Guidance (classical, on top of the SAS, giving the references it tracks):
   ``flare_pitch`` (plus ``flare_sink_gain`` times the sink above a constant
   time-to-touchdown profile), the collective by ``flare_collective`` over ``flare_ramp``
   s from ``cushion_height`` down, the speed, vertical speed, heading, height and rotor
-  speed left free. (The open-loop optimum of the flare from a 36 m/s glide, found by
-  :mod:`baselines.flare_search`, is such a late, fast rotation, about 25 deg in the last
-  second, with the collective raised 4-5 deg on the rotor speed the rotation built up.)
+  speed left free. In the wind the filter estimates (``wind_plan``) the plan reads the
+  glides' ratios over the ground towards the mark, crabs the heading so that the track
+  holds the wanted direction, flies slower through the air by the tailwind and does not
+  let a tailwind lengthen the stretch. (The open-loop optimum of the flare from a 36 m/s
+  glide, found by :mod:`baselines.flare_search`, is such a late, fast rotation, about 25
+  deg in the last second, with the collective raised 4-5 deg on the rotor speed the
+  rotation built up.)
 - Recovery's bank and pitch errors are saturated (:data:`ATTITUDE_ERROR_LIMIT`).
 
 The state comes from the true state (``estimator="none"``, via ``update_info``) or from
 an extended Kalman filter (:class:`StateEstimator`) that knows about wind: it estimates the
-vertical wind (on Landing the horizontal wind too, :data:`WIND_DESIGN`) with the 13
-states, predicts by integrating the nonlinear model in that wind with the measured
+vertical wind (on the landing tasks the horizontal wind too, :data:`WIND_DESIGN`) with
+the 13 states, predicts by integrating the nonlinear model in that wind with the measured
 actuator positions, and fuses the air data, attitude, GPS, sink rate, ground speed and,
-on the landing tasks, the radar altimeter. In a steady wind Landing's LQR + EKF acts on
-the air-relative body velocities (``wind_tau``). The controller acts on
-one aircraft or on a batch (``predict`` on (n, k) observations: one independent
-controller per row, restarted where ``episode_start`` is set), so a whole evaluation set
+on the landing tasks, the radar altimeter. In a steady wind the landing tasks' LQR + EKF
+act on the air-relative body velocities (``wind_tau``; ForcedLanding's with the filter's
+wind estimate, :data:`FILTER_AIR_WIND`). ForcedLanding starts heading for the mark, so
+its filter flies the true heading (the observed one plus the start's bearing to the mark)
+and estimates the wind itself rather than the wind plus the heading offset's share. The
+controller acts on one aircraft or on a batch (``predict`` on (n, k) observations: one
+independent controller per row, restarted where ``episode_start`` is set), so a whole evaluation set
 or a residual agent's training batch flies through one call per step.
 
 Everything the controller knows of the env comes from its public models
@@ -541,7 +548,8 @@ FILTER_AIR_WIND = ("ForcedLanding",)
 # equally; estimating it broke Recovery (random reference headings) and did not help
 # Landing in still air (WIND_DESIGN estimates it for Landing in a steady wind: the
 # estimate is then the wind plus the heading offset's share of the airspeed, the wind
-# the filter's model can see, and the flight consistent with it).
+# the filter's model can see, and the flight consistent with it; ForcedLanding's filter
+# flies the true heading, known from the start's bearing to the mark, and sees the wind).
 WIND_WALK = 0.0
 WIND_INITIAL = 1e-3
 WIND_WALK_DOWN = 3.0
@@ -573,7 +581,8 @@ class LQRController:
         Flight in a steady wind (default: the task's :data:`WIND_DESIGN` with the EKF, 0
         otherwise). ``wind_tau`` > 0: the gains act on the body velocities relative to
         the air mass (the inertial ones less a steady wind: the difference between them
-        and the air data, low-passed over ``wind_tau`` s), and the Landing flare slows
+        and the air data, low-passed over ``wind_tau`` s, or on the tasks of
+        :data:`FILTER_AIR_WIND` the filter's horizontal estimate), and the Landing flare slows
         through the air by the tailwind (its limit is on the ground speed); 0 regulates
         the inertial body velocities, as in still air. ``wind_walk`` > 0 (EKF): the
         filter estimates the horizontal wind too, a random walk of that many m/s per
@@ -1213,5 +1222,6 @@ class LQRController:
         return (action[0] if single else action), state
 
 
-__all__ = ["ATTITUDE_ERROR_LIMIT", "GUIDANCE", "NZ", "WIND_DESIGN", "LQRController",
-           "LandingGuidance", "StateEstimator", "body_to_ned", "ekf_predict_update"]
+__all__ = ["ATTITUDE_ERROR_LIMIT", "FILTER_AIR_WIND", "GUIDANCE", "NZ", "WIND_DESIGN",
+           "LQRController", "LandingGuidance", "StateEstimator", "body_to_ned",
+           "ekf_predict_update", "ground_glide_ratios", "wind_components"]

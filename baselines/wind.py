@@ -13,7 +13,10 @@ and ForcedLanding and the full-state LQR on Landing, over ``--cases`` cases per 
 (the env's ``wind`` option, on top of each case's turbulence), and writes
 ``wind_validation.json`` and ``wind_validation.md``. Where a task has no wind design of
 its own, the wind variant uses Landing's settings: that is what its choice was made on.
-The test split is never flown (``python -m agents.compare --wind`` scores it).
+ForcedLanding's wind design includes its guidance's energy plan in the wind
+(``LandingGuidance.wind_plan``, idle in the still-air design, which has no wind estimate
+to plan with). The test split is never flown (``python -m agents.compare --wind`` scores
+it).
 """
 
 from __future__ import annotations
