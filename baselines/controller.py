@@ -139,11 +139,12 @@ class LandingGuidance:
     weave_angle: float = 0.0  # rad
     weave_floor: float = 60.0  # m
     weave_margin: float = 0.1
-    # the engine-out plan in the wind (wind_plan > 0, with the stretch and wind_tau > 0):
-    # the glide ratios over the ground in wind_plan times the lagged horizontal wind
-    # estimate (the tail component along the track speeds the ground, the cross one
-    # costs it the crab's share), and the heading crabbed into the wind so that the track
-    # holds the wanted direction (0: the still-air ratios, the heading on the track)
+    # the engine-out plan in the wind (wind_plan > 0, with the stretch and a wind
+    # estimate: the filter's horizontal one, else the lag of wind_tau): the glide ratios
+    # over the ground towards the mark in wind_plan times that wind (the tail component
+    # speeds the ground, the cross one costs it the crab's share), the heading crabbed so
+    # that the track holds the wanted direction, the speed floors lower by the tailwind,
+    # and the stretch's reach never longer than in still air (0: the still-air plan)
     wind_plan: float = 0.0
 
     def __post_init__(self) -> None:
@@ -886,7 +887,7 @@ class LQRController:
         k = min(self.dt / self.wind_tau, 1.0)
         self._wind = np.where(new[:, None], w, self._wind + k * (w - self._wind))
         wind = self._wind
-        if self._air_from_filter and self._ekf_wind:
+        if self._air_from_filter:
             wind = self._filter_wind()
             wind[:, 2] = self._wind[:, 2]
         out = x.copy()
