@@ -537,7 +537,10 @@ WIND_DESIGN: dict[str, tuple[float, float, float]] = {
 # flies airspeeds in the wind it estimates, and with the lag's slow start the airspeed
 # flown and the plan's disagree for the first 20-30 s (validation, 100 cases per level,
 # light / moderate, an 8 m/s headwind: 51 / 43 % with the lag, 89 / 69 % with the
-# filter's estimate). Landing keeps the lag it was chosen with.
+# filter's estimate). Landing keeps its lag: its filter sees the wind plus the heading
+# offset's share, and with that estimate it landed 97 / 85 % in still air, 92 / 69 % in
+# the headwind, 24 / 27 % in a 5 m/s tailwind and 84 / 70 % in a 6 m/s crosswind, against
+# the lag's 97 / 86, 88 / 78, 76 / 41 and 96 / 88 %.
 FILTER_AIR_WIND = ("ForcedLanding",)
 
 # The wind's random walk (m/s per s) and its initial uncertainty (m/s). The vertical
