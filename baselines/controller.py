@@ -542,6 +542,13 @@ WIND_DESIGN: dict[str, tuple[float, float, float]] = {
 # the headwind, 24 / 27 % in a 5 m/s tailwind and 84 / 70 % in a 6 m/s crosswind, against
 # the lag's 97 / 86, 88 / 78, 76 / 41 and 96 / 88 %.
 FILTER_AIR_WIND = ("ForcedLanding",)
+# The full-state LQR's lag (wind_tau, s) where it flies the wind design: on ForcedLanding
+# the gains on the air-relative velocities and the energy plan in the lagged wind
+# (validation, 100 cases per level, light / moderate, still-air design -> this: still air
+# 87 / 58 -> 88 / 57 %, 8 m/s headwind 46 / 26 -> 85 / 70, 5 m/s tailwind 13 / 14 ->
+# 52 / 34, 6 m/s crosswind 28 / 30 -> 73 / 54 %). Landing's full-state LQR lost in still
+# air with it (96 / 91 -> 94 / 80 %) and keeps the still-air design.
+FULL_STATE_WIND_TAU: dict[str, float] = {"ForcedLanding": 20.0}
 
 # The wind's random walk (m/s per s) and its initial uncertainty (m/s). The vertical
 # wind is estimated (the sink rate is inertial, the angle of attack air-relative: a
@@ -582,13 +589,14 @@ class LQRController:
     guidance : LandingGuidance, optional
         The landing tasks' guidance constants (default :data:`GUIDANCE`).
     wind_tau, wind_walk, wind_initial : float, optional
-        Flight in a steady wind (default: the task's :data:`WIND_DESIGN` with the EKF, 0
-        otherwise). ``wind_tau`` > 0: the gains act on the body velocities relative to
-        the air mass (the inertial ones less a steady wind: the difference between them
-        and the air data, low-passed over ``wind_tau`` s, or on the tasks of
-        :data:`FILTER_AIR_WIND` the filter's horizontal estimate), and the Landing flare slows
-        through the air by the tailwind (its limit is on the ground speed); 0 regulates
-        the inertial body velocities, as in still air. ``wind_walk`` > 0 (EKF): the
+        Flight in a steady wind (default: the task's :data:`WIND_DESIGN` with the EKF,
+        :data:`FULL_STATE_WIND_TAU` without, 0 otherwise). ``wind_tau`` > 0: the gains
+        act on the body velocities relative to the air mass (the inertial ones less a
+        steady wind: the difference between them and the air data, low-passed over
+        ``wind_tau`` s, or on the tasks of :data:`FILTER_AIR_WIND` the filter's
+        horizontal estimate), and the Landing flare slows through the air by the
+        tailwind (its limit is on the ground speed); 0 regulates the inertial body
+        velocities, as in still air. ``wind_walk`` > 0 (EKF): the
         filter estimates the horizontal wind too, a random walk of that many m/s per
         second from ``wind_initial`` m/s of uncertainty; 0 estimates the vertical wind
         alone.
@@ -634,7 +642,7 @@ class LQRController:
         if guidance is not None and not isinstance(guidance, LandingGuidance):
             raise TypeError(f"guidance must be a LandingGuidance, got {guidance!r}")
         design = (WIND_DESIGN.get(task, (0.0, 0.0, 0.0)) if estimator == "ekf"
-                  else (0.0, 0.0, 0.0))
+                  else (FULL_STATE_WIND_TAU.get(task, 0.0), 0.0, 0.0))
         wind: list[float] = []
         for name, value, default in zip(("wind_tau", "wind_walk", "wind_initial"),
                                         (wind_tau, wind_walk, wind_initial), design,
@@ -1226,6 +1234,6 @@ class LQRController:
         return (action[0] if single else action), state
 
 
-__all__ = ["ATTITUDE_ERROR_LIMIT", "FILTER_AIR_WIND", "GUIDANCE", "NZ", "WIND_DESIGN",
-           "LQRController", "LandingGuidance", "StateEstimator", "body_to_ned",
+__all__ = ["ATTITUDE_ERROR_LIMIT", "FILTER_AIR_WIND", "FULL_STATE_WIND_TAU", "GUIDANCE", "NZ",
+           "WIND_DESIGN", "LQRController", "LandingGuidance", "StateEstimator", "body_to_ned",
            "ekf_predict_update", "ground_glide_ratios", "wind_components"]

@@ -32,7 +32,7 @@ import numpy as np
 
 from alsr_gym.evaluation import evaluate_batch
 
-from .controller import WIND_DESIGN, LQRController
+from .controller import FULL_STATE_WIND_TAU, WIND_DESIGN, LQRController
 
 LEVELS = ("light", "moderate")
 # north, east, down (m/s; the landing tasks approach the mark flying north)
@@ -43,13 +43,17 @@ WINDS: dict[str, tuple[float, float, float]] = {
     "6 m/s crosswind": (0.0, 6.0, 0.0),
 }
 # (task, estimator) flown
-FLOWN = (("Landing", "ekf"), ("Landing", "none"), ("ForcedLanding", "ekf"))
+FLOWN = (("Landing", "ekf"), ("Landing", "none"), ("ForcedLanding", "ekf"),
+         ("ForcedLanding", "none"))
 STILL_AIR = {"wind_tau": 0.0, "wind_walk": 0.0, "wind_initial": 0.0}
 
 
 def variants(task: str, estimator: str) -> dict[str, dict[str, float]]:
-    """The two designs of a task's controller, as LQRController keywords."""
+    """The two designs of a task's controller, as LQRController keywords (the full-state
+    LQR's lag: ForcedLanding's default, :data:`FULL_STATE_WIND_TAU`, else the filter's)."""
     tau, walk, initial = WIND_DESIGN.get(task, WIND_DESIGN["Landing"])
+    if estimator != "ekf":
+        tau = FULL_STATE_WIND_TAU.get(task, tau)
     wind = {"wind_tau": tau}
     if estimator == "ekf":
         wind.update(wind_walk=walk, wind_initial=initial)

@@ -235,11 +235,11 @@ def test_wind_options_must_be_finite_and_not_negative(kw: dict) -> None:
         LQRController("Landing", "ekf", **kw)
 
 
-def test_the_wind_design_is_the_landing_tasks_ekfs_alone() -> None:
-    """WIND_DESIGN is the default of the LQR + EKF on Landing and ForcedLanding; the
-    full-state LQR and the other tasks fly the still-air design unless asked; an explicit
-    0 turns it off."""
-    from baselines.controller import WIND_DESIGN
+def test_the_wind_designs_are_the_defaults_where_chosen() -> None:
+    """WIND_DESIGN is the default of the LQR + EKF on Landing and ForcedLanding,
+    FULL_STATE_WIND_TAU the full-state LQR's on ForcedLanding; Landing's full-state LQR and
+    the other tasks fly the still-air design unless asked; an explicit 0 turns it off."""
+    from baselines.controller import FULL_STATE_WIND_TAU, WIND_DESIGN
 
     for task in ("Landing", "ForcedLanding"):
         tau, walk, initial = WIND_DESIGN[task]
@@ -247,7 +247,10 @@ def test_the_wind_design_is_the_landing_tasks_ekfs_alone() -> None:
         assert ekf.wind_tau == tau and ekf.estimator is not None
         assert ekf.estimator.Q[13, 13] == pytest.approx((walk * ekf.dt) ** 2)
         assert ekf.estimator.wind_initial == initial
-        assert LQRController(task, "none").wind_tau == 0.0
         assert LQRController(task, "ekf", wind_tau=0.0).wind_tau == 0.0
+        assert LQRController(task, "none", wind_tau=0.0).wind_tau == 0.0
+    assert LQRController("Landing", "none").wind_tau == 0.0
+    assert LQRController("ForcedLanding", "none").wind_tau == FULL_STATE_WIND_TAU[
+        "ForcedLanding"] > 0
     rec = LQRController("Recovery", "ekf")
     assert rec.wind_tau == 0.0 and rec.estimator is not None and rec.estimator.Q[13, 13] == 0.0
