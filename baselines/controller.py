@@ -524,11 +524,13 @@ def _ekf_rows(x: np.ndarray, P: np.ndarray, phi: np.ndarray, Q: np.ndarray, z: n
 # level (light / moderate, results/wind/): in an 8 m/s headwind 0.83 / 0.72 -> 0.88 / 0.78,
 # a 5 m/s tailwind 0.68 / 0.45 -> 0.76 / 0.41, a 6 m/s crosswind 0.41 / 0.41 -> 0.96 / 0.88;
 # in still air 0.970 / 0.853 -> 0.970 / 0.830 on 300 cases (37 of the 300 moderate ones
-# changed, 22 lost and 15 won: sign test p = 0.32). ForcedLanding keeps the still-air
-# design: its energy plan uses still-air glide ratios, and the same settings cost it 4 / 6
-# points in still air; the full-state LQR keeps it too (0.96 / 0.91 -> 0.94 / 0.80 in
-# still air with wind_tau 20, 0.96 / 0.93 -> 0.81 / 0.61 in the crosswind: its wind
-# starts from the first step's gust, the EKF's from zero). `python -m baselines.wind`.
+# changed, 22 lost and 15 won: sign test p = 0.32). ForcedLanding, with its filter on the
+# true heading, the filter's wind for the air-relative velocities (FILTER_AIR_WIND) and
+# its energy plan in the wind (LandingGuidance.wind_plan): still air 0.87 / 0.63 ->
+# 0.90 / 0.65 (300 cases: 0.88 / 0.68 both), headwind 0.44 / 0.39 -> 0.89 / 0.69,
+# tailwind 0.68 / 0.47 -> 0.59 / 0.34, crosswind 0.33 / 0.24 -> 0.73 / 0.59 (Landing's
+# settings alone cost it 4 / 6 points in still air). The full-state LQR: see
+# FULL_STATE_WIND_TAU. `python -m baselines.wind`.
 WIND_DESIGN: dict[str, tuple[float, float, float]] = {
     "Landing": (20.0, 0.1, 3.0), "ForcedLanding": (20.0, 0.1, 3.0)}
 # The tasks whose LQR + EKF take the air-relative body velocities with the filter's own
@@ -872,13 +874,10 @@ class LQRController:
     def _filter_wind(self) -> np.ndarray:
         """The filter's horizontal wind estimate (n, 3) in the heading frame (north and
         east of the filter's frame turned by the start's heading where it flies the true
-        one; down 0)."""
+        one, ``_mark_heading``, zero elsewhere; down 0)."""
         assert self.estimator is not None
-        w_n, w_e = self.estimator.x[:, 13], self.estimator.x[:, 14]
-        c, s = np.cos(self._mark_heading), np.sin(self._mark_heading)
-        if not self._heading_from_mark:
-            c, s = np.ones(self._n), np.zeros(self._n)
-        return np.column_stack([w_n * c + w_e * s, w_e * c - w_n * s, np.zeros(self._n)])
+        north, east = wind_components(self.estimator.x[:, 13:16], self._mark_heading)
+        return np.column_stack([north, east, np.zeros(self._n)])
 
     def _air_relative(self, x: np.ndarray, z: np.ndarray, new: np.ndarray) -> np.ndarray:
         """The states with the body velocities relative to the air mass: the inertial ones
@@ -974,8 +973,7 @@ class LQRController:
             if self.wind_tau > 0:
                 # in a tailwind, as much slower through the air: the touchdown's limit is
                 # on the ground speed
-                tail = (self._wind[:, 0] * np.cos(x[:, S.PSI])
-                        + self._wind[:, 1] * np.sin(x[:, S.PSI]))
+                tail, _ = wind_components(self._wind, x[:, S.PSI])
                 flare_speed = g.flare_speed - np.maximum(tail, 0.0)
             v_ref = np.where(fl, approach + ramp * (flare_speed - approach), approach)
         # the approach path aims short of the mark by the flare's float
@@ -1027,14 +1025,10 @@ class LQRController:
             h_energy = h + (v**2 - g.approach_speed**2) / (2 * 9.81)
             # the bearing to the mark, relative to the start's heading reference
             bearing = np.arctan2(cross, to_go) - self._plan_bearing
-            # the wind: the filter's horizontal estimate where it makes one, else the
-            # lagged difference between the inertial velocity and the air data
-            if self._ekf_wind:
-                assert self.estimator is not None
-                wind = g.wind_plan * self._filter_wind()
-            else:
-                wind = g.wind_plan * self._wind
             if in_wind:
+                # the wind: the filter's horizontal estimate where it makes one, else the
+                # lagged difference between the inertial velocity and the air data
+                wind = g.wind_plan * (self._filter_wind() if self._ekf_wind else self._wind)
                 # the glides' ratios over the ground towards the mark, in the wind
                 table = np.maximum.accumulate(ground_glide_ratios(
                     self._glide_speed, self._glide_ratio, wind, bearing), axis=1)
