@@ -86,18 +86,19 @@ def score(task: str, guidance: LandingGuidance, cases: int, estimator: str = "ek
 
 
 def study(task: str, trials: int, cases: int, seed: int, estimator: str,
-          params: list[str] | None = None) -> Any:
+          params: list[str] | None = None, fixed: dict[str, float] | None = None) -> Any:
     """The Optuna study over the task's space, or (``params``) over those constants
-    alone, the others held at the shipped guidance's."""
+    alone, the others held at the shipped guidance's; ``fixed``: constants held at these
+    values instead (in every trial, the shipped first one too)."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=min(20, trials))
     st = optuna.create_study(direction="maximize", sampler=sampler)
-    shipped = asdict(GUIDANCE.get(task, LandingGuidance()))
+    shipped = {**asdict(GUIDANCE.get(task, LandingGuidance())), **(fixed or {})}
     space = {k: SPACES[task][k] for k in (params or SPACES[task])}
     st.enqueue_trial({k: v for k, v in shipped.items() if k in space})  # shipped first
-    held = shipped if params else {}  # a full study starts from the defaults
+    held = shipped if params else dict(fixed or {})  # a full study: from the defaults
     t0 = time.perf_counter()
 
     def objective(trial: Any) -> float:
@@ -128,8 +129,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--params", nargs="+", metavar="NAME",
                    help="tune these constants alone, the others held at the shipped "
                         "guidance's (default: the task's whole space from the defaults)")
+    p.add_argument("--set", nargs="+", default=[], metavar="NAME=VALUE",
+                   help="hold these constants at these values (not tuned)")
     p.add_argument("--out", default="results/lqr")
     args = p.parse_args(argv)
+    fixed: dict[str, float] = {}
+    names = {f for f in asdict(LandingGuidance())}
+    for item in args.set:
+        name, _, value = item.partition("=")
+        try:
+            fixed[name] = float(value)
+        except ValueError:
+            p.error(f"--set {item!r}: expected NAME=NUMBER")
+        if name not in names:
+            p.error(f"--set {name!r}: not a LandingGuidance constant")
     if args.trials < 1 or not 1 <= args.cases <= 1000:
         p.error("--trials must be >= 1 and --cases in [1, 1000]")
     unknown = sorted(set(args.params or ()) - set(SPACES[args.task]))
@@ -141,7 +154,8 @@ def main(argv: list[str] | None = None) -> int:
     except ImportError:
         p.error("needs optuna: pip install 'alsr-gym[tune]'")
     t0 = time.perf_counter()
-    st = study(args.task, args.trials, args.cases, args.seed, args.estimator, args.params)
+    st = study(args.task, args.trials, args.cases, args.seed, args.estimator, args.params,
+               fixed)
     wall = time.perf_counter() - t0
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -150,6 +164,7 @@ def main(argv: list[str] | None = None) -> int:
         "task": args.task,
         "guidance": best.user_attrs["guidance"],
         "tuned": sorted(best.params),
+        "held": fixed,
         "validation_success": best.user_attrs["per_level"],
         "objective": best.value,
         "study": {"sampler": "TPE", "seed": args.seed, "trials": args.trials,
