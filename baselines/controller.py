@@ -146,10 +146,6 @@ class LandingGuidance:
     # that the track holds the wanted direction, the speed floors lower by the tailwind,
     # and the stretch's reach never longer than in still air (0: the still-air plan)
     wind_plan: float = 0.0
-    # the energy height counts the speed above dive_speed, the flare's, where there is a
-    # dive (energy_above_dive 1, ForcedLanding), else above approach_speed (0): a glide
-    # slower than the flare's speed still has to buy it back with height
-    energy_above_dive: float = 0.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -1024,12 +1020,9 @@ class LQRController:
         if g.stretch_angle > 0:
             dist = np.hypot(to_go, cross)
             # the energy height over the approach glide: the speed above approach_speed
-            # (above dive_speed where the flare needs it) is height the glide still has to
-            # lose, the speed below it height the dive will cost
+            # is height the glide still has to lose
             v = np.maximum(np.linalg.norm(x[:, :3], axis=1), 1.0)
-            v_energy = (g.dive_speed if g.energy_above_dive > 0 and g.dive_height > 0
-                        else g.approach_speed)
-            h_energy = h + (v**2 - v_energy**2) / (2 * 9.81)
+            h_energy = h + (v**2 - g.approach_speed**2) / (2 * 9.81)
             # the bearing to the mark, relative to the start's heading reference
             bearing = np.arctan2(cross, to_go) - self._plan_bearing
             if in_wind:
