@@ -70,13 +70,19 @@ MAX_DEVIATION: dict[str, tuple[float, ...]] = {
         math.inf,
         4.0,
     ),
+    # Recovery: the pitch and yaw rates held tighter (5 and 3 deg/s, from 10): the task
+    # counts a recovery only after 2 s with every body rate under 5 deg/s, and in severe
+    # turbulence the yaw rate (then the pitch rate) was what kept the upsets from it.
+    # Validation cases 0-299, severe: 45 -> 96 % recovered (moderate 99.7 % both);
+    # confirmed on cases 300-599: 43 -> 98 % (moderate 99.7 -> 100 %). 2 deg/s recovers
+    # 99 % but spends the rotor-only design's cyclic on the yaw (3 of 10 light upsets)
     "Recovery": (
         4.0,
         3.0,
         4.0,
         10 * _DEG,
-        10 * _DEG,
-        10 * _DEG,
+        5 * _DEG,
+        3 * _DEG,
         5 * _DEG,
         8 * _DEG,
         math.inf,
