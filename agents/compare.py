@@ -40,6 +40,7 @@ from alsr_gym.envs import EVALUATION_LEVELS, evaluation_set
 from alsr_gym.evaluation import (
     RandomPolicy,
     ZeroPolicy,
+    evaluate_batch,
     plot_success,
     run_episode,
     score,
@@ -306,9 +307,16 @@ def plots(
         env = gym.make(env_id(task, version), **env_kw)
         for kind in present:
             ctrl = first(made[kind])
-            for c, (seed, opts) in enumerate(cases):
-                m = run_episode(env, ctrl, seed, opts, record=True)
-                st = m["states"]
+            if getattr(ctrl, "batched", False):  # the three cases in one batch
+                flown = evaluate_batch(ctrl, task, "moderate", len(cases), env_kwargs=env_kw,
+                                       version=version,
+                                       set_version="v0" if split is None else "v1",
+                                       split=split, record=True)
+            else:
+                flown = [run_episode(env, ctrl, seed, opts, record=True)
+                         for seed, opts in cases]
+            for c, (seed, _) in enumerate(cases):
+                st = flown[c]["states"]
                 t = np.arange(len(st)) * 0.02
                 for r, (idx, label, k) in enumerate(channels[task]):
                     axes[r, c].plot(t, st[:, idx] * k, label=getattr(ctrl, "name", kind))

@@ -163,6 +163,7 @@ def evaluate_batch(
     split: str | None = None,
     max_envs: int | None = None,
     replicas: int = 1,
+    record: bool = False,
 ) -> list[dict[str, Any]]:
     """:func:`evaluate` for a controller that acts on a batch: every case of one or more
     levels flown together on the compiled batch (at most ``max_envs`` at a time; a
@@ -178,6 +179,9 @@ def evaluate_batch(
     episode_start (n,), deterministic)``; ``episode_start[i]`` marks the first step of
     slot i's episode (a stateful controller restarts slot i there). ``update_info``, when
     present, receives ``{"state": (n, 13)}`` after every reset and step.
+
+    ``record``: each result also holds ``states``, the true state at the reset and after
+    every step (steps + 1, 13), as :func:`run_episode` records them.
     """
     if not getattr(controller, "batched", False):
         raise ValueError(
@@ -203,6 +207,7 @@ def evaluate_batch(
     steps = np.zeros(n, dtype=np.int64)
     start = np.zeros(n, dtype=np.bool_)
     out: list[dict[str, Any] | None] = [None] * len(cases)
+    paths: list[list[np.ndarray]] = [[] for _ in range(n)]  # record: each slot's states
     following = 0
 
     def load(i: int) -> None:
@@ -215,6 +220,8 @@ def evaluate_batch(
         seed, opts = cases[int(slot_case[i])]
         b.reset_env(i, seed, opts)
         ret[i], steps[i], start[i] = 0.0, 0, True
+        if record:
+            paths[i] = [b.x[i].copy()]
 
     for i in range(n):
         load(i)
@@ -228,6 +235,9 @@ def evaluate_batch(
         b.step(b.check_actions(np.asarray(action, dtype=np.float32), single=False))
         ret += b.reward
         steps += 1
+        if record:
+            for i in range(n):
+                paths[i].append(b.x[i].copy())
         finished = b.terminated | b.truncated()
         for slot in np.flatnonzero(finished).tolist():
             case = int(slot_case[slot])
@@ -236,6 +246,8 @@ def evaluate_batch(
                 m["return"] = float(ret[slot])
                 m["steps"] = int(steps[slot])
                 m["truncated"] = bool(not b.terminated[slot])
+                if record:
+                    m["states"] = np.array(paths[slot])
                 out[case] = m
                 done_count += 1
                 if progress is not None:

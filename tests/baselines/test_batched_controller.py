@@ -131,6 +131,26 @@ def test_evaluate_batch_is_evaluate_for_open_loop() -> None:
                     assert a[key] == b[key], key
 
 
+def test_evaluate_batch_records_the_states_run_episode_records() -> None:
+    """record=True: each case's true states, from the reset to the last step (steps + 1
+    rows), as run_episode records them, with fewer slots than cases (a slot refilled)."""
+    import gymnasium as gym
+
+    import alsr_gym  # noqa: F401  (registers the ids)
+    from alsr_gym.envs import evaluation_set
+    from alsr_gym.evaluation import run_episode
+
+    cases = evaluation_set("Recovery", "light", 3, "v1", "validation")
+    env = gym.make("ALSR/Recovery-v1")
+    one = [run_episode(env, ZeroPolicy(), s, o, record=True) for s, o in cases]
+    batch = evaluate_batch(ZeroPolicy(), "Recovery", "light", 3, **SET, max_envs=2,
+                           record=True)
+    for a, b in zip(one, batch, strict=True):
+        assert b["states"].shape == (b["steps"] + 1, 13)
+        np.testing.assert_array_equal(a["states"], b["states"])
+    assert "states" not in evaluate_batch(ZeroPolicy(), "Recovery", "light", 1, **SET)[0]
+
+
 def test_evaluate_batch_refuses_a_one_at_a_time_controller() -> None:
     class Single:
         def predict(self, obs, state=None, episode_start=None, deterministic=True):
