@@ -136,8 +136,7 @@ class PPOPolicy:
         if self.history is not None:  # the stacked input the policy was trained on
             x = self.history(x, episode_start)
         o = np.clip((x - self.mean) / self.std, -self.clip, self.clip)
-        a, _ = self.model.predict(o.astype(np.float32), deterministic=deterministic)
-        return np.asarray(a)
+        return policy_action(self.model, o.astype(np.float32), deterministic)
 
     @classmethod
     def combine(cls, policies: list[PPOPolicy]) -> SeedBlocks:
@@ -203,6 +202,31 @@ class PPOPolicy:
         scale = cfg.residual_scale if cfg.residual else None
         return cls(policy, rms, norm["clip_obs"], norm["epsilon"], scale, cfg.task, base_preset,
                    cfg.obs_history)
+
+
+def policy_action(model: Any, obs: np.ndarray, deterministic: bool = True) -> np.ndarray:
+    """``model.predict(obs, deterministic=...)[0]`` for an SB3 policy (or algorithm) with
+    a Box action space and no squashed output, without its per-call
+    ``set_training_mode(False)``, which walks every module (a fifth of a residual
+    agent's evaluation time here); the policy must already be in evaluation mode
+    (:meth:`PPOPolicy.load` puts it there). The same tensors and the same clipping, so
+    the same actions bit for bit (tested); anything else goes through ``predict``."""
+    import torch
+    from gymnasium import spaces
+
+    policy = getattr(model, "policy", model)
+    space = getattr(policy, "action_space", None)
+    if (not isinstance(space, spaces.Box) or getattr(policy, "squash_output", True)
+            or getattr(policy, "training", True) or not hasattr(policy, "_predict")):
+        a, _ = model.predict(obs, deterministic=deterministic)
+        return np.asarray(a)
+    single = obs.ndim == len(policy.observation_space.shape)
+    x = torch.as_tensor(obs.reshape((-1, *policy.observation_space.shape)),
+                        device=policy.device)
+    with torch.no_grad():
+        act = policy._predict(x, deterministic=deterministic)
+    a = np.clip(act.cpu().numpy().reshape((-1, *space.shape)), space.low, space.high)
+    return a[0] if single else a
 
 
 class SeedBlocks:

@@ -124,3 +124,24 @@ def test_obs_history_matches_the_training_stack(tmp_path: Path) -> None:
     batched = evaluate_batch(pol, "Landing", "light", 2)
     single = evaluate(pol, "Landing", "light", 2)  # one gymnasium env, 1-D observations
     assert [r["return"] for r in single] == pytest.approx([r["return"] for r in batched])
+
+
+@pytest.mark.parametrize("name", ["v1/ppo_stabilize_s0", "v1/residual_landing_s0"])
+def test_policy_action_is_sb3_predict_bit_for_bit(name: str) -> None:
+    """The evaluation's fast path (no per-call set_training_mode) gives SB3's
+    ``predict``'s actions exactly, for a batch and for one observation, and a policy
+    left in training mode goes through ``predict``."""
+    from agents.ppo import policy_action
+
+    pol = PPOPolicy.load(CHECKPOINTS / name)
+    rng = np.random.default_rng(0)
+    obs = rng.normal(size=(7, pol.mean.shape[0])).astype(np.float32) * 3.0
+    want, _ = pol.model.predict(obs, deterministic=True)
+    np.testing.assert_array_equal(policy_action(pol.model, obs), want)
+    one, _ = pol.model.predict(obs[2], deterministic=True)
+    got = policy_action(pol.model, obs[2])
+    assert got.shape == one.shape
+    np.testing.assert_array_equal(got, one)
+    pol.model.set_training_mode(True)
+    np.testing.assert_array_equal(policy_action(pol.model, obs), want)
+    assert pol.model.training is False  # predict put it back in evaluation mode
