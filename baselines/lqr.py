@@ -109,8 +109,14 @@ MAX_DEVIATION: dict[str, tuple[float, ...]] = {
 # energy by its speed, which the guidance picks: flying slower to climb back to a path
 # would steepen the glide) and holds the rotor speed tighter (without thrust the
 # collective trades rotor speed for pitch); the flare regulates the height as Landing.
+# The bank is held tighter too (1 deg, from 3): the engine-out approach turns (the
+# stretch, the turn back, the S-turns) and its bank reference is a coordinated turn's; at 3
+# deg it flew 95 % of a 30-38 deg reference (median, light turbulence), at 1 deg 98 %, and
+# the bank in the flare is smaller (90th percentile 19 -> 17 deg). LQR + EKF, validation
+# cases 0-199 per level, light / moderate: 88.0 / 67.5 -> 91.0 / 71.0 % (0.7-2 deg all
+# 88.5-91 / 71-72 %); cases 200-499, which chose nothing: 87.0 / 61.7 -> 91.3 / 67.0 %.
 MAX_DEVIATION["ForcedLanding"] = tuple(
-    math.inf if i == 9 else (1.0 if i == 11 else v)
+    math.inf if i == 9 else (1.0 if i == 11 else (1 * _DEG if i == 6 else v))
     for i, v in enumerate(MAX_DEVIATION["Landing"])
 )
 MAX_DEVIATION[FLARE] = (
