@@ -143,6 +143,8 @@ def main(argv: list[str] | None = None) -> int:
             p.error(f"--set {item!r}: expected NAME=NUMBER")
         if name not in names:
             p.error(f"--set {name!r}: not a LandingGuidance constant")
+        if name in (args.params or ()):
+            p.error(f"--set {name!r}: also in --params (held or tuned, not both)")
     if args.trials < 1 or not 1 <= args.cases <= 1000:
         p.error("--trials must be >= 1 and --cases in [1, 1000]")
     unknown = sorted(set(args.params or ()) - set(SPACES[args.task]))
