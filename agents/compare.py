@@ -35,14 +35,13 @@ from typing import Any
 
 import numpy as np
 
-from alsr_gym import ENV_PRESETS, ENV_VERSION, env_id
+from alsr_gym import ENV_PRESETS, ENV_VERSION
 from alsr_gym.envs import EVALUATION_LEVELS, evaluation_set
 from alsr_gym.evaluation import (
     RandomPolicy,
     ZeroPolicy,
-    evaluate_batch,
     plot_success,
-    run_episode,
+    run_set,
     score,
     write_tables,
 )
@@ -263,7 +262,6 @@ def plots(
 ) -> None:
     """Success against turbulence; optionally time histories (in the steady ``wind``
     where given) and learning curves."""
-    import gymnasium as gym
     import matplotlib
 
     matplotlib.use("Agg")
@@ -304,17 +302,11 @@ def plots(
         env_kw: dict[str, Any] = {} if preset_name is None else {"preset": preset_name}
         if wind is not None:
             env_kw["wind"] = wind
-        env = gym.make(env_id(task, version), **env_kw)
         for kind in present:
             ctrl = first(made[kind])
-            if getattr(ctrl, "batched", False):  # the three cases in one batch
-                flown = evaluate_batch(ctrl, task, "moderate", len(cases), env_kwargs=env_kw,
-                                       version=version,
-                                       set_version="v0" if split is None else "v1",
-                                       split=split, record=True)
-            else:
-                flown = [run_episode(env, ctrl, seed, opts, record=True)
-                         for seed, opts in cases]
+            # the three cases (in one batch where the controller can)
+            flown = run_set(ctrl, task, ("moderate",), len(cases), env_kw, version,
+                            "v0" if split is None else "v1", split, record=True)["moderate"]
             for c, (seed, _) in enumerate(cases):
                 st = flown[c]["states"]
                 t = np.arange(len(st)) * 0.02

@@ -135,16 +135,18 @@ def evaluate(
     version: str = ENV_VERSION,
     set_version: str = EVALUATION_VERSION,
     split: str | None = None,
+    record: bool = False,
 ) -> list[dict[str, Any]]:
     """Run ``controller`` on the first ``n_cases`` of a task's fixed set at one level,
     on the env id of ``version`` (default the current one). ``set_version`` and ``split``
     pick the set (:func:`alsr_gym.envs.evaluation_set`: ``v0``, or ``v1`` with its
-    ``validation`` and ``test`` splits)."""
+    ``validation`` and ``test`` splits); ``record``: each result holds its ``states``
+    (:func:`run_episode`)."""
     cases = evaluation_set(task, turbulence, n_cases, set_version, split)
     env = gym.make(env_id(task, version), **(env_kwargs or {}))
     out = []
     for k, (seed, opts) in enumerate(cases):
-        out.append(run_episode(env, controller, seed, opts))
+        out.append(run_episode(env, controller, seed, opts, record=record))
         if progress is not None:
             progress(k + 1, len(cases))
     env.close()
@@ -402,11 +404,13 @@ def run_set(
     version: str = ENV_VERSION,
     set_version: str = EVALUATION_VERSION,
     split: str | None = None,
+    record: bool = False,
 ) -> dict[str, list[dict[str, Any]]]:
     """Episodes of one controller on a task's set at every level: batched when it can
-    (:func:`evaluate_batch`, all levels in one batch), else one by one."""
+    (:func:`evaluate_batch`, all levels in one batch), else one by one; ``record``: with
+    each episode's ``states``."""
     kw = {"env_kwargs": env_kwargs, "version": version, "set_version": set_version,
-          "split": split}
+          "split": split, "record": record}
     if getattr(controller, "batched", False):
         res = evaluate_batch(controller, task, levels, cases, **kw)  # type: ignore[arg-type]
         return {lv: res[k * cases : (k + 1) * cases] for k, lv in enumerate(levels)}

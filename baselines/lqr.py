@@ -115,9 +115,9 @@ MAX_DEVIATION: dict[str, tuple[float, ...]] = {
 # the bank in the flare is smaller (90th percentile 19 -> 17 deg). LQR + EKF, validation
 # cases 0-199 per level, light / moderate: 88.0 / 67.5 -> 91.0 / 71.0 % (0.7-2 deg all
 # 88.5-91 / 71-72 %); cases 200-499, which chose nothing: 87.0 / 61.7 -> 91.3 / 67.0 %.
+_FORCED_LANDING = {6: 1 * _DEG, 9: math.inf, 11: 1.0}  # phi, h, Omega: Landing's otherwise
 MAX_DEVIATION["ForcedLanding"] = tuple(
-    math.inf if i == 9 else (1.0 if i == 11 else (1 * _DEG if i == 6 else v))
-    for i, v in enumerate(MAX_DEVIATION["Landing"])
+    _FORCED_LANDING.get(i, v) for i, v in enumerate(MAX_DEVIATION["Landing"])
 )
 MAX_DEVIATION[FLARE] = (
     5.0,

@@ -6,14 +6,17 @@ from __future__ import annotations
 
 import math
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
 pytest.importorskip("filterpy")
 
+import alsr_gym  # noqa: F401  (registers the ids)
 from alsr_gym.analysis import linearize, trim
+from alsr_gym.envs import evaluation_set
 from alsr_gym.envs.flight import ned_velocity
-from alsr_gym.evaluation import ZeroPolicy, evaluate, evaluate_batch
+from alsr_gym.evaluation import ZeroPolicy, evaluate, evaluate_batch, run_episode
 from alsr_gym.params import preset
 from baselines.controller import (
     N_EKF,
@@ -134,12 +137,6 @@ def test_evaluate_batch_is_evaluate_for_open_loop() -> None:
 def test_evaluate_batch_records_the_states_run_episode_records() -> None:
     """record=True: each case's true states, from the reset to the last step (steps + 1
     rows), as run_episode records them, with fewer slots than cases (a slot refilled)."""
-    import gymnasium as gym
-
-    import alsr_gym  # noqa: F401  (registers the ids)
-    from alsr_gym.envs import evaluation_set
-    from alsr_gym.evaluation import run_episode
-
     cases = evaluation_set("Recovery", "light", 3, "v1", "validation")
     env = gym.make("ALSR/Recovery-v1")
     one = [run_episode(env, ZeroPolicy(), s, o, record=True) for s, o in cases]
