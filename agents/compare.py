@@ -147,7 +147,9 @@ def make_controller(
 # batch; the residual's includes its LQR + EKF base), and the tasks' typical episode
 # lengths
 _KIND_COST = {"open": 0.5, "random": 0.5, "lqr": 1.0, "lqr_ekf": 3.5, "ppo": 5.0,
-              "residual": 20.0}
+              "residual": 20.0, "time histories": 2.0}
+# the pseudo-kind of the jobs that draw a task's time histories
+HISTORIES = "time histories"
 _TASK_STEPS = {"Stabilize": 1500, "Recovery": 400, "Landing": 800, "ForcedLanding": 1600}
 
 
@@ -181,10 +183,15 @@ def _one_torch_thread() -> None:
 
 
 def _score_unit(job: tuple[Any, ...]) -> tuple[str, str, list[dict[str, Any]], float]:
-    """One (task, kind) of the comparison, in a worker process."""
-    task, kind, levels, cases, checkpoints, version, preset_name, split, wind = job
-    set_version = "v0" if split is None else "v1"
+    """One (task, kind) of the comparison, in a worker process; a job for the kind
+    :data:`HISTORIES` draws the task's time histories instead (and returns no rows)."""
+    task, kind, levels, cases, checkpoints, version, preset_name, split, wind, extra = job
     t0 = time.perf_counter()
+    if kind == HISTORIES:
+        out, kinds = extra
+        time_histories(out, task, kinds, checkpoints, version, preset_name, split, wind)
+        return task, kind, [], time.perf_counter() - t0
+    set_version = "v0" if split is None else "v1"
     rows = score(
         lambda k, t: make_controller(k, t, checkpoints, version, preset_name),
         (task,), levels, cases, (kind,), version, preset_name, set_version, split,
@@ -206,15 +213,20 @@ def compare(
     split: str | None = "test",
     workers: int = 1,
     wind: tuple[float, float, float] | None = None,
+    histories: bool = False,
 ) -> list[dict[str, Any]]:
     """Evaluate every controller kind on every task and level of the env ids of
     ``version`` (flying ``preset_name``, default the version's) on the evaluation set
     v1's ``split`` (None: the v0 set), in a steady ``wind`` (north, east, down, m/s) where
-    given; write ``stem``.md/.csv. With ``workers`` > 1 the
-    (task, kind) sets run in that many processes, longest first."""
-    progress = Progress(tasks, kinds)
-    jobs = [(t, k, levels, cases, checkpoints, version, preset_name, split, wind)
-            for t in tasks for k in kinds]
+    given; write ``stem``.md/.csv; with ``histories``, also every task's
+    :func:`time_histories`. With ``workers`` > 1 the (task, kind) sets and the figures run
+    in that many processes, longest first."""
+    progress = Progress(tasks, kinds + ((HISTORIES,) if histories else ()))
+    jobs: list[tuple[Any, ...]] = [
+        (t, k, levels, cases, checkpoints, version, preset_name, split, wind, None)
+        for t in tasks for k in kinds]
+    jobs += [(t, HISTORIES, levels, cases, checkpoints, version, preset_name, split, wind,
+              (out, kinds)) for t in tasks if histories]
     done: dict[tuple[str, str], list[dict[str, Any]]] = {}
     if workers <= 1:
         for job in jobs:
@@ -247,6 +259,69 @@ def compare(
     return rows
 
 
+# what a task's time histories plot: (state index, label, scale) per row of panels
+HISTORY_CHANNELS = {
+    "Stabilize": ((10, "theta (deg)", 180 / math.pi), (9, "phi (deg)", 180 / math.pi),
+                  (8, "altitude (m)", -1.0)),
+    "Recovery": ((9, "phi (deg)", 180 / math.pi), (12, "Omega (rad/s)", 1.0),
+                 (8, "altitude (m)", -1.0)),
+    "Landing": ((6, "north (m)", 1.0), (8, "altitude (m)", -1.0), (0, "u (m/s)", 1.0)),
+    "ForcedLanding": ((6, "north (m)", 1.0), (8, "altitude (m)", -1.0),
+                      (12, "Omega (rad/s)", 1.0)),
+}
+
+
+def time_histories(
+    out: Path,
+    task: str,
+    kinds: tuple[str, ...],
+    checkpoints: Path,
+    version: str = ENV_VERSION,
+    preset_name: str | None = None,
+    split: str | None = "test",
+    wind: tuple[float, float, float] | None = None,
+) -> None:
+    """``time_histories_<task>.png``: three moderate cases of the task, every controller
+    kind but the random one side by side (a trained agent's first seed), in the steady
+    ``wind`` where given."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    def first(made: Any) -> Any:  # a trained agent's first seed
+        return made[0][1] if isinstance(made, list) else made
+
+    made = {k: make_controller(k, task, checkpoints, version, preset_name)
+            for k in kinds if k != "random"}
+    present = [k for k, c in made.items() if c is not None]
+    set_version = "v0" if split is None else "v1"
+    cases = evaluation_set(task, "moderate", 3, set_version, split)
+    fig, axes = plt.subplots(3, len(cases), figsize=(5 * len(cases), 7.5), squeeze=False)
+    env_kw: dict[str, Any] = {} if preset_name is None else {"preset": preset_name}
+    if wind is not None:
+        env_kw["wind"] = wind
+    for kind in present:
+        ctrl = first(made[kind])
+        # the three cases (in one batch where the controller can)
+        flown = run_set(ctrl, task, ("moderate",), len(cases), env_kw, version, set_version,
+                        split, record=True)["moderate"]
+        for c, (seed, _) in enumerate(cases):
+            st = flown[c]["states"]
+            t = np.arange(len(st)) * 0.02
+            for r, (idx, label, k) in enumerate(HISTORY_CHANNELS[task]):
+                axes[r, c].plot(t, st[:, idx] * k, label=getattr(ctrl, "name", kind))
+                axes[r, c].set_ylabel(label)
+                axes[r, c].grid(alpha=0.3)
+            axes[0, c].set_title(f"{task} case {c} (seed {seed})", fontsize=9)
+    for c in range(len(cases)):
+        axes[-1, c].set_xlabel("t (s)")
+    axes[0, 0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / f"time_histories_{task.lower()}.png", dpi=100)
+    plt.close(fig)
+
+
 def plots(
     out: Path,
     rows: list[dict[str, Any]],
@@ -260,69 +335,15 @@ def plots(
     split: str | None = "test",
     wind: tuple[float, float, float] | None = None,
 ) -> None:
-    """Success against turbulence; optionally time histories (in the steady ``wind``
-    where given) and learning curves."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    """Success against turbulence; optionally the time histories (:func:`time_histories`,
+    one task after the other); the learning curves where ``rows`` score trained agents."""
     plot_success(out, rows, tasks, levels, kinds)
-    if not histories:
-        return
-
-    # time histories of three cases, moderate turbulence, each controller side by side
-    # (flown one episode at a time, after the sets: about half a minute in all)
-    print("plots: the time histories of three moderate cases per task", flush=True)
-    t0 = time.perf_counter()
-    channels = {
-        "Stabilize": (
-            (10, "theta (deg)", 180 / math.pi),
-            (9, "phi (deg)", 180 / math.pi),
-            (8, "altitude (m)", -1.0),
-        ),
-        "Recovery": (
-            (9, "phi (deg)", 180 / math.pi),
-            (12, "Omega (rad/s)", 1.0),
-            (8, "altitude (m)", -1.0),
-        ),
-        "Landing": ((6, "north (m)", 1.0), (8, "altitude (m)", -1.0), (0, "u (m/s)", 1.0)),
-        "ForcedLanding": ((6, "north (m)", 1.0), (8, "altitude (m)", -1.0),
-                          (12, "Omega (rad/s)", 1.0)),
-    }
-    def first(made: Any) -> Any:  # a trained agent's first seed
-        return made[0][1] if isinstance(made, list) else made
-
-    for task in tasks:
-        made = {k: make_controller(k, task, checkpoints, version, preset_name)
-                for k in kinds if k != "random"}
-        present = [k for k, c in made.items() if c is not None]
-        cases = evaluation_set(task, "moderate", 3, "v0" if split is None else "v1", split)
-        fig, axes = plt.subplots(3, len(cases), figsize=(5 * len(cases), 7.5), squeeze=False)
-        env_kw: dict[str, Any] = {} if preset_name is None else {"preset": preset_name}
-        if wind is not None:
-            env_kw["wind"] = wind
-        for kind in present:
-            ctrl = first(made[kind])
-            # the three cases (in one batch where the controller can)
-            flown = run_set(ctrl, task, ("moderate",), len(cases), env_kw, version,
-                            "v0" if split is None else "v1", split, record=True)["moderate"]
-            for c, (seed, _) in enumerate(cases):
-                st = flown[c]["states"]
-                t = np.arange(len(st)) * 0.02
-                for r, (idx, label, k) in enumerate(channels[task]):
-                    axes[r, c].plot(t, st[:, idx] * k, label=getattr(ctrl, "name", kind))
-                    axes[r, c].set_ylabel(label)
-                    axes[r, c].grid(alpha=0.3)
-                axes[0, c].set_title(f"{task} case {c} (seed {seed})", fontsize=9)
-        for c in range(len(cases)):
-            axes[-1, c].set_xlabel("t (s)")
-        axes[0, 0].legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(out / f"time_histories_{task.lower()}.png", dpi=100)
-        plt.close(fig)
-        print(f"plots: {task} time histories ({time.perf_counter() - t0:.0f} s so far)", flush=True)
-
+    if histories:
+        t0 = time.perf_counter()
+        for task in tasks:
+            time_histories(out, task, kinds, checkpoints, version, preset_name, split, wind)
+            print(f"plots: {task} time histories ({time.perf_counter() - t0:.0f} s so far)",
+                  flush=True)
     if any(r["kind"] in ("ppo", "residual") for r in rows):  # only for agents scored here
         learning_curves(out, tasks, checkpoints)
 
@@ -390,8 +411,6 @@ def merge(out: Path, parts: list[Path], cases: int, checkpoints: Path) -> None:
     kinds = tuple(k for k in CONTROLLERS if any(r["kind"] == k for r in rows))
     write_tables(out, rows, tasks, levels, kinds, cases)
     plots(out, rows, tasks, levels, kinds, checkpoints, histories=False, split=None)
-    if any(k in ("ppo", "residual") for k in kinds):
-        learning_curves(out, tasks, checkpoints)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -479,6 +498,7 @@ def main(argv: list[str] | None = None) -> int:
             split=split,
             workers=args.workers,
             wind=args.wind,
+            histories=not args.no_plots,
         )
     except (OSError, ValueError) as e:  # an unusable checkpoint
         print(f"agents.compare: error: {e}", file=sys.stderr)
@@ -499,6 +519,7 @@ def main(argv: list[str] | None = None) -> int:
             preset_name=args.preset,
             split=split,
             wind=args.wind,
+            histories=False,  # drawn with the sets
         )
     wall = time.perf_counter() - t0
     record_run(out, argv, wall, ckdir)

@@ -35,6 +35,23 @@ def test_workers_give_the_same_tables(tmp_path: Path, capsys: pytest.CaptureFixt
     assert "Written by `python -m agents.compare" in md
 
 
+def test_time_histories_drawn_in_the_pool_equal_those_drawn_after(tmp_path: Path) -> None:
+    """The main job draws the figures in its worker pool, beside the sets: the same PNG
+    bytes as drawing them in this process after the sets."""
+    pool, after = tmp_path / "pool", tmp_path / "after"
+    pool.mkdir()
+    after.mkdir()
+    ck = compare.CHECKPOINTS["v1"]
+    kw = {"tasks": ("Recovery",), "levels": ("none",), "cases": 2, "kinds": ("open", "lqr"),
+          "checkpoints": ck}
+    rows = compare.compare(pool, workers=2, histories=True, **kw)  # type: ignore[arg-type]
+    compare.compare(after, **kw)  # type: ignore[arg-type]
+    compare.plots(after, rows, ("Recovery",), ("none",), ("open", "lqr"), ck)
+    name = "time_histories_recovery.png"
+    assert (pool / name).read_bytes() == (after / name).read_bytes()
+    assert not (tmp_path / "pool" / "success_vs_turbulence.png").exists()  # main() draws it
+
+
 def test_tasks_must_exist_in_the_env_version(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit):
         compare.main(["--env-version", "v0", "--tasks", "ForcedLanding", "--no-plots"])
