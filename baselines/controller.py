@@ -246,29 +246,26 @@ def _rows_interp(x: np.ndarray, xp: np.ndarray, fp: np.ndarray) -> np.ndarray:
     return fp[k] + f * (fp[k + 1] - fp[k])
 
 
-def ned_velocity_batch(x: np.ndarray) -> np.ndarray:
-    """NED velocity (n, 3) of states (n, 13): the body velocity turned by the attitude."""
-    u, v, w = x[:, S.U], x[:, S.V], x[:, S.W]
+def _body_to_ned_entries(x: np.ndarray) -> tuple[tuple[np.ndarray, ...], ...]:
+    """The body-to-NED rotation's entries (rows of three (n,) arrays) of states (n, 13)."""
     sph, cph = np.sin(x[:, S.PHI]), np.cos(x[:, S.PHI])
     sth, cth = np.sin(x[:, S.THETA]), np.cos(x[:, S.THETA])
     sps, cps = np.sin(x[:, S.PSI]), np.cos(x[:, S.PSI])
-    vn = cth * cps * u + (sph * sth * cps - cph * sps) * v + (cph * sth * cps + sph * sps) * w
-    ve = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
-    vd = -sth * u + sph * cth * v + cph * cth * w
-    return np.stack([vn, ve, vd], axis=1)
+    return ((cth * cps, sph * sth * cps - cph * sps, cph * sth * cps + sph * sps),
+            (cth * sps, sph * sth * sps + cph * cps, cph * sth * sps - sph * cps),
+            (-sth, sph * cth, cph * cth))
+
+
+def ned_velocity_batch(x: np.ndarray) -> np.ndarray:
+    """NED velocity (n, 3) of states (n, 13): the body velocity turned by the attitude."""
+    u, v, w = x[:, S.U], x[:, S.V], x[:, S.W]
+    return np.stack([a * u + b * v + c * w for a, b, c in _body_to_ned_entries(x)], axis=1)
 
 
 def body_to_ned(x: np.ndarray) -> np.ndarray:
     """The rotation matrices (n, 3, 3) from body to north-east-down axes of states x
     (n, 13): ``body_to_ned(x) @ x[i, :3]`` is :func:`ned_velocity_batch`'s row i."""
-    sph, cph = np.sin(x[:, S.PHI]), np.cos(x[:, S.PHI])
-    sth, cth = np.sin(x[:, S.THETA]), np.cos(x[:, S.THETA])
-    sps, cps = np.sin(x[:, S.PSI]), np.cos(x[:, S.PSI])
-    return np.stack([
-        np.stack([cth * cps, sph * sth * cps - cph * sps, cph * sth * cps + sph * sps], 1),
-        np.stack([cth * sps, sph * sth * sps + cph * cps, cph * sth * sps - sph * cps], 1),
-        np.stack([-sth, sph * cth, cph * cth], 1),
-    ], axis=1)
+    return np.stack([np.stack(row, 1) for row in _body_to_ned_entries(x)], axis=1)
 
 
 class StateEstimator:
