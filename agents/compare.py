@@ -10,6 +10,7 @@ nothing was tuned or selected on), and writes to ``runs/comparison`` (not tracke
 ``comparison.md`` and ``comparison.csv`` (success with 95 % intervals, task metrics with
 95 % half-widths; the trained agents as the IQM over their seeds with a two-level
 bootstrap interval and each seed's rate), ``success_vs_turbulence.png``,
+``success_per_seed.png`` (each agent's seeds beside their IQM),
 ``time_histories_<task>.png`` (a few cases side by side) and ``learning_curves.png``
 (the checkpoints' validation success during training, mean and range over seeds). It
 prints its progress with an estimate of the time left.
@@ -40,6 +41,7 @@ from alsr_gym.envs import EVALUATION_LEVELS, evaluation_set
 from alsr_gym.evaluation import (
     RandomPolicy,
     ZeroPolicy,
+    plot_seeds,
     plot_success,
     run_set,
     score,
@@ -335,9 +337,11 @@ def plots(
     split: str | None = "test",
     wind: tuple[float, float, float] | None = None,
 ) -> None:
-    """Success against turbulence; optionally the time histories (:func:`time_histories`,
-    one task after the other); the learning curves where ``rows`` score trained agents."""
+    """Success against turbulence, the trained agents' seeds (:func:`plot_seeds`);
+    optionally the time histories (:func:`time_histories`, one task after the other); the
+    learning curves where ``rows`` score trained agents."""
     plot_success(out, rows, tasks, levels, kinds)
+    plot_seeds(out, rows, tasks, levels)
     if histories:
         t0 = time.perf_counter()
         for task in tasks:

@@ -644,6 +644,58 @@ def plot_success(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
     plt.close(fig)
 
 
+
+def plot_seeds(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
+               levels: tuple[str, ...]) -> bool:
+    """``success_per_seed.png``: each trained agent's seeds (their success rates, one dot
+    each, from the rows' ``per_seed``) with the IQM and its interval, against the level,
+    one panel per task, beside the rows without seeds (the LQR's, dashed). False, and no
+    figure, where no row has seeds."""
+    seeded = [r for r in rows if r.get("per_seed")]
+    if not seeded:
+        return False
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    kinds = list(dict.fromkeys(r["kind"] for r in seeded))
+    fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.8), squeeze=False)
+    for ax, task in zip(axes[0], tasks, strict=True):
+        for r_kind in dict.fromkeys(r["kind"] for r in rows if r["task"] == task
+                                    and not r.get("per_seed") and r["kind"] in
+                                    ("lqr", "lqr_ekf")):
+            sel = [r for r in rows if r["task"] == task and r["kind"] == r_kind]
+            ax.plot([levels.index(r["turbulence"]) for r in sel], [r["success"] for r in sel],
+                    "--", lw=1, label=sel[0]["controller"])
+        for k, kind in enumerate(kinds):
+            sel = [r for r in seeded if r["task"] == task and r["kind"] == kind]
+            if not sel:
+                continue
+            shift = 0.12 * (k - (len(kinds) - 1) / 2)
+            x = np.array([levels.index(r["turbulence"]) for r in sel]) + shift
+            line = ax.errorbar(
+                x, [r["success"] for r in sel],
+                yerr=[[max(0.0, r["success"] - r["ci_low"]) for r in sel],
+                      [max(0.0, r["ci_high"] - r["success"]) for r in sel]],
+                marker="D", ls="none", capsize=3,
+                label=f"{sel[0]['controller']} (IQM, {sel[0]['seeds']} seeds)",
+            )
+            for xi, r in zip(x, sel, strict=True):
+                rates = [float(v.split(":")[1]) for v in str(r["per_seed"]).split()]
+                ax.plot(np.full(len(rates), xi + 0.04), rates, ".", ms=5, alpha=0.6,
+                        color=line[0].get_color())
+        ax.set_xticks(range(len(levels)), levels)
+        ax.set_ylim(-0.05, 1.05)
+        ax.set_title(task)
+        ax.set_ylabel("success rate")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "success_per_seed.png", dpi=110)
+    plt.close(fig)
+    return True
+
 __all__ = [
     "EVALUATION_LEVELS",
     "TOUCHDOWN_TASKS",
@@ -657,6 +709,7 @@ __all__ = [
     "graded_credit",
     "iqm",
     "partial_credit",
+    "plot_seeds",
     "plot_success",
     "run_episode",
     "run_set",

@@ -3,6 +3,8 @@ bootstrap against scipy's bootstrap where they coincide (one seed)."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy import stats
@@ -41,3 +43,19 @@ def test_seed_spread_widens_the_interval() -> None:
     assert lo_d <= p <= hi_d
     with pytest.raises(ValueError, match="seeds, episodes"):
         seed_interval(np.ones(5))
+
+
+def test_the_seed_figure_draws_the_seeded_rows_only(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    from alsr_gym.evaluation import plot_seeds
+
+    levels = ("light", "moderate")
+    base = {"task": "Landing", "ci_low": 0.5, "ci_high": 0.9}
+    lqr = [{**base, "kind": "lqr_ekf", "controller": "LQR + EKF", "turbulence": lv,
+            "success": 0.8} for lv in levels]
+    assert not plot_seeds(tmp_path, lqr, ("Landing",), levels)  # nothing seeded: no figure
+    assert not (tmp_path / "success_per_seed.png").exists()
+    ppo = [{**base, "kind": "ppo", "controller": "PPO", "turbulence": lv, "success": 0.6,
+            "seeds": 3, "per_seed": "s0:0.50 s1:0.60 s2:0.70"} for lv in levels]
+    assert plot_seeds(tmp_path, lqr + ppo, ("Landing",), levels)
+    assert (tmp_path / "success_per_seed.png").stat().st_size > 0
