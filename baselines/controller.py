@@ -26,13 +26,15 @@ Guidance (classical, on top of the SAS, giving the references it tracks):
   ``flare_pitch`` (plus ``flare_sink_gain`` times the sink above a constant
   time-to-touchdown profile), the collective by ``flare_collective`` over ``flare_ramp``
   s from ``cushion_height`` down, the speed, vertical speed, heading, height and rotor
-  speed left free. In the wind the filter estimates (``wind_plan``) the plan reads the
-  glides' ratios over the ground towards the mark, crabs the heading so that the track
-  holds the wanted direction, flies slower through the air by the tailwind and does not
-  let a tailwind lengthen the stretch. (The open-loop optimum of the flare from a 36 m/s
-  glide, found by :mod:`baselines.flare_search`, is such a late, fast rotation, about 25
-  deg in the last second, with the collective raised 4-5 deg on the rotor speed the
-  rotation built up.)
+  speed left free; below ``put_down_height``, with the mark less than
+  ``put_down_distance`` ahead, the pitch reference is ``put_down_pitch`` lower, which
+  ends a float in ground effect sooner. In the wind the filter estimates (``wind_plan``)
+  the plan reads the glides' ratios over the ground towards the mark, crabs the heading
+  so that the track holds the wanted direction, flies slower through the air by the
+  tailwind and does not let a tailwind lengthen the stretch. (The open-loop optimum of
+  the flare from a 36 m/s glide, found by :mod:`baselines.flare_search`, is such a late,
+  fast rotation, about 25 deg in the last second, with the collective raised 4-5 deg on
+  the rotor speed the rotation built up.)
 - Recovery's bank and pitch errors are saturated (:data:`ATTITUDE_ERROR_LIMIT`).
 
 The state comes from the true state (``estimator="none"``, via ``update_info``) or from
@@ -146,6 +148,13 @@ class LandingGuidance:
     # that the track holds the wanted direction, the speed floors lower by the tailwind,
     # and the stretch's reach never longer than in still air (0: the still-air plan)
     wind_plan: float = 0.0
+    # the put-down (put_down_pitch > 0): in the flare, below put_down_height, with the mark
+    # less than put_down_distance ahead along the heading (or behind), the pitch reference
+    # is put_down_pitch lower, so that a float in ground effect (after lift, or from a
+    # flare begun near the mark) ends sooner
+    put_down_distance: float = 0.0  # m
+    put_down_height: float = 0.0  # m
+    put_down_pitch: float = 0.0  # rad
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -155,11 +164,12 @@ class LandingGuidance:
         if (self.flare_tau_min <= 0 or self.approach_speed <= 0 or self.flare_height < 0
                 or self.flare_time < 0 or self.flare_ramp < 0 or self.speed_rate < 0
                 or self.flare_rate < 0 or self.stretch_angle < 0 or self.turn_rate <= 0
-                or not 0 <= self.weave_angle < math.pi / 2 or self.wind_plan < 0):
+                or not 0 <= self.weave_angle < math.pi / 2 or self.wind_plan < 0
+                or self.put_down_height < 0 or self.put_down_pitch < 0):
             raise ValueError("LandingGuidance: flare_tau_min and approach_speed must be > 0; "
                              "flare_height, flare_time, flare_ramp, speed_rate, flare_rate, "
-                             "stretch_angle and wind_plan >= 0; turn_rate > 0; weave_angle "
-                             "in [0, pi/2)")
+                             "stretch_angle, wind_plan, put_down_height and put_down_pitch "
+                             ">= 0; turn_rate > 0; weave_angle in [0, pi/2)")
 
 
 # the guidance of each landing task (tuned on the validation split, see baselines.tune)
@@ -176,7 +186,10 @@ GUIDANCE: dict[str, LandingGuidance] = {
     # results/lqr/guidance_forcedlanding.json (90 / 53 % there; 85 / 52 % on 100 cases),
     # then S-turns, stretch_speed 35 m/s and turn_rate 0.19 rad/s, chosen by hand probes
     # and two 7-constant studies (results/lqr/sturns/: 89 / 66 % on 600 validation cases
-    # per level, from 83 / 57 %); the plan in the estimated wind (results/wind/)
+    # per level, from 83 / 57 %); the plan in the estimated wind (results/wind/); the
+    # put-down, chosen on validation cases 0-199 (91.0 / 71.0 -> 93.0 / 75.0 %; a plateau
+    # over 15-45 m, 8-30 m and 3-4 deg) and confirmed on cases 200-499 (91.3 / 67.0 ->
+    # 93.0 / 69.7 %): on the 500, 9 light and 20 moderate cases won, 0 and 4 lost
     "ForcedLanding": LandingGuidance(
         approach_speed=38.93, aim_short=114.8, flare_time=1.783, flare_height=22.7,
         flare_pitch=0.04161, flare_rate=0.6991, speed_rate=2.177, dive_height=82.01,
@@ -185,6 +198,7 @@ GUIDANCE: dict[str, LandingGuidance] = {
         flare_collective=0.03996, flare_ramp=0.1444, cushion_height=4.393,
         flare_sink_gain=0.1117, flare_tau_min=1.359,
         weave_angle=0.35, weave_floor=40.0, weave_margin=0.0, wind_plan=1.0,
+        put_down_distance=30.0, put_down_height=8.0, put_down_pitch=3 * _DEG,
     ),
 }
 
@@ -949,6 +963,18 @@ class LQRController:
             self._pitch_offset = np.where(fl, theta, 0.0)
         else:
             self._pitch_offset = np.where(fl, ramp * g.flare_pitch, 0.0)
+        if g.put_down_pitch > 0:
+            # the mark's distance ahead along the heading: x's heading is relative to the
+            # start's bearing to the mark where the filter flies the true one, else to
+            # the episode's reference (the full-state LQR: its true offset)
+            cross = (feat[:, self._feature["cross-track error"]]
+                     if "cross-track error" in self._feature else zero)
+            psi = x[:, S.PSI] + (self._mark_heading if self._heading_from_mark
+                                 else self._psi_offset)
+            ahead = to_go * np.cos(psi) + cross * np.sin(psi)
+            put = fl & (h_agl < g.put_down_height) & (ahead < g.put_down_distance)
+            self._pitch_offset = np.where(put, self._pitch_offset - g.put_down_pitch,
+                                          self._pitch_offset)
         if self.task == "ForcedLanding":
             approach, slope, y_path, psi_ref = self._glide_plan(x, to_go, h, feat, sink)
         else:
