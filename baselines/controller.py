@@ -27,14 +27,15 @@ Guidance (classical, on top of the SAS, giving the references it tracks):
   time-to-touchdown profile), the collective by ``flare_collective`` over ``flare_ramp``
   s from ``cushion_height`` down, the speed, vertical speed, heading, height and rotor
   speed left free; below ``put_down_height``, with the mark less than
-  ``put_down_distance`` ahead, the pitch reference is ``put_down_pitch`` lower, which
-  ends a float in ground effect sooner. In the wind the filter estimates (``wind_plan``)
-  the plan reads the glides' ratios over the ground towards the mark, crabs the heading
-  so that the track holds the wanted direction, flies slower through the air by the
-  tailwind and does not let a tailwind lengthen the stretch. (The open-loop optimum of
-  the flare from a 36 m/s glide, found by :mod:`baselines.flare_search`, is such a late,
-  fast rotation, about 25 deg in the last second, with the collective raised 4-5 deg on
-  the rotor speed the rotation built up.)
+  ``put_down_distance`` ahead and no tailwind (``put_down_tailwind``), the pitch
+  reference is ``put_down_pitch`` lower, which ends a float in ground effect sooner. In
+  the wind the filter estimates (``wind_plan``) the plan reads the glides' ratios over
+  the ground towards the mark, crabs the heading so that the track holds the wanted
+  direction, flies slower through the air by the tailwind and does not let a tailwind
+  lengthen the stretch. (The open-loop optimum of the flare from a 36 m/s glide, found
+  by :mod:`baselines.flare_search`, is such a late, fast rotation, about 25 deg in the
+  last second, with the collective raised 4-5 deg on the rotor speed the rotation built
+  up.)
 - Recovery's bank and pitch errors are saturated (:data:`ATTITUDE_ERROR_LIMIT`).
 
 The state comes from the true state (``estimator="none"``, via ``update_info``) or from
@@ -155,6 +156,10 @@ class LandingGuidance:
     put_down_distance: float = 0.0  # m
     put_down_height: float = 0.0  # m
     put_down_pitch: float = 0.0  # rad
+    # ... and only while the ground speed exceeds the airspeed by less than this (m/s; 0:
+    # always): in a tailwind the touchdown's ground-speed limit binds, and the put-down's
+    # lower nose stops the float bleeding the speed
+    put_down_tailwind: float = 0.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -165,11 +170,12 @@ class LandingGuidance:
                 or self.flare_time < 0 or self.flare_ramp < 0 or self.speed_rate < 0
                 or self.flare_rate < 0 or self.stretch_angle < 0 or self.turn_rate <= 0
                 or not 0 <= self.weave_angle < math.pi / 2 or self.wind_plan < 0
-                or self.put_down_height < 0 or self.put_down_pitch < 0):
+                or self.put_down_height < 0 or self.put_down_pitch < 0
+                or self.put_down_tailwind < 0):
             raise ValueError("LandingGuidance: flare_tau_min and approach_speed must be > 0; "
                              "flare_height, flare_time, flare_ramp, speed_rate, flare_rate, "
-                             "stretch_angle, wind_plan, put_down_height and put_down_pitch "
-                             ">= 0; turn_rate > 0; weave_angle in [0, pi/2)")
+                             "stretch_angle, wind_plan and the put_down constants but its "
+                             "distance >= 0; turn_rate > 0; weave_angle in [0, pi/2)")
 
 
 # the guidance of each landing task (tuned on the validation split, see baselines.tune)
@@ -189,7 +195,9 @@ GUIDANCE: dict[str, LandingGuidance] = {
     # per level, from 83 / 57 %); the plan in the estimated wind (results/wind/); the
     # put-down, chosen on validation cases 0-199 (91.0 / 71.0 -> 93.0 / 75.0 %; a plateau
     # over 15-45 m, 8-30 m and 3-4 deg) and confirmed on cases 200-499 (91.3 / 67.0 ->
-    # 93.0 / 69.7 %): on the 500, 9 light and 20 moderate cases won, 0 and 4 lost
+    # 93.0 / 69.7 %): on the 500, 9 light and 20 moderate cases won, 0 and 4 lost; not in
+    # a tailwind (validation, a 5 m/s one: 61 / 39 -> 56 / 35 % without the guard, the
+    # losses touching down at 30.1-30.6 m/s over the ground; 61 / 39 % with it)
     "ForcedLanding": LandingGuidance(
         approach_speed=38.93, aim_short=114.8, flare_time=1.783, flare_height=22.7,
         flare_pitch=0.04161, flare_rate=0.6991, speed_rate=2.177, dive_height=82.01,
@@ -199,6 +207,7 @@ GUIDANCE: dict[str, LandingGuidance] = {
         flare_sink_gain=0.1117, flare_tau_min=1.359,
         weave_angle=0.35, weave_floor=40.0, weave_margin=0.0, wind_plan=1.0,
         put_down_distance=30.0, put_down_height=8.0, put_down_pitch=3 * _DEG,
+        put_down_tailwind=2.0,
     ),
 }
 
@@ -973,6 +982,8 @@ class LQRController:
                                  else self._psi_offset)
             ahead = to_go * np.cos(psi) + cross * np.sin(psi)
             put = fl & (h_agl < g.put_down_height) & (ahead < g.put_down_distance)
+            if g.put_down_tailwind > 0:
+                put &= z[:, 14] - z[:, 0] < g.put_down_tailwind
             self._pitch_offset = np.where(put, self._pitch_offset - g.put_down_pitch,
                                           self._pitch_offset)
         if self.task == "ForcedLanding":

@@ -19,7 +19,7 @@ G = 9.81
     "field, value",
     [("flare_rate", -0.1), ("stretch_angle", -0.2), ("turn_rate", 0.0), ("turn_rate", -1.0),
      ("speed_max", math.nan), ("weave_angle", -0.1), ("weave_angle", 2.0),
-     ("put_down_pitch", -0.01), ("put_down_height", -1.0)],
+     ("put_down_pitch", -0.01), ("put_down_height", -1.0), ("put_down_tailwind", -1.0)],
 )
 def test_guidance_constants_are_checked(field: str, value: float) -> None:
     with pytest.raises(ValueError, match="LandingGuidance"):
@@ -145,14 +145,16 @@ def test_attitude_flare_pitch_ramp() -> None:
 def test_put_down_lowers_the_flare_pitch_near_the_mark_only() -> None:
     """The put-down lowers the flare's pitch reference by put_down_pitch in the rows that
     are below put_down_height with the mark less than put_down_distance ahead along the
-    heading (or behind, or abeam), and leaves every other row's as without it."""
+    heading (or behind, or abeam) and a ground speed less than put_down_tailwind above
+    the airspeed, and leaves every other row's as without it."""
     g = GUIDANCE["ForcedLanding"]
-    assert g.put_down_pitch > 0
-    # (height m, mark north m, mark east m, heading rad): lowered?
-    rows = [(5.0, 10.0, 0.0, 0.0, True), (5.0, 100.0, 0.0, 0.0, False),
-            (5.0, -20.0, 0.0, 0.0, True), (12.0, 10.0, 0.0, 0.0, False),
-            (5.0, 100.0, 0.0, math.pi / 2, True),  # flying east: the mark is abeam
-            (5.0, 0.0, 100.0, math.pi / 2, False)]  # the mark 100 m ahead, east
+    assert g.put_down_pitch > 0 and g.put_down_tailwind > 0
+    # (height m, mark north m, mark east m, heading rad, ground speed m/s): lowered?
+    rows = [(5.0, 10.0, 0.0, 0.0, 30.0, True), (5.0, 100.0, 0.0, 0.0, 30.0, False),
+            (5.0, -20.0, 0.0, 0.0, 30.0, True), (12.0, 10.0, 0.0, 0.0, 30.0, False),
+            (5.0, 100.0, 0.0, math.pi / 2, 30.0, True),  # flying east: the mark is abeam
+            (5.0, 0.0, 100.0, math.pi / 2, 30.0, False),  # the mark 100 m ahead, east
+            (5.0, 10.0, 0.0, 0.0, 30.0 + g.put_down_tailwind + 0.5, False)]  # a tailwind
     n = len(rows)
     refs = {}
     for pitch in (g.put_down_pitch, 0.0):
@@ -161,8 +163,9 @@ def test_put_down_lowers_the_flare_pitch_near_the_mark_only() -> None:
         x, _, _, _, _ = _plan_inputs(n, np.array([r[3] for r in rows]))
         x[:, S.ZE] = [-r[0] for r in rows]
         z = np.zeros((n, 16))
-        z[:, 0] = 30.0
+        z[:, 0] = 30.0  # airspeed
         z[:, 13] = 1.0  # sink rate: the flare starts at once (below flare_height)
+        z[:, 14] = [r[4] for r in rows]  # ground speed
         feat = np.zeros((n, 6))
         feat[:, 0] = [r[1] for r in rows]
         feat[:, 1] = [r[2] for r in rows]
@@ -170,7 +173,7 @@ def test_put_down_lowers_the_flare_pitch_near_the_mark_only() -> None:
         ctrl._references(x, z, feat, np.ones(n, dtype=np.bool_))
         assert ctrl._flaring.all()
         refs[pitch] = ctrl._pitch_offset.copy()
-    lowered = np.array([r[4] for r in rows])
+    lowered = np.array([r[5] for r in rows])
     np.testing.assert_allclose(refs[g.put_down_pitch] - refs[0.0],
                                np.where(lowered, -g.put_down_pitch, 0.0), atol=1e-15)
 
