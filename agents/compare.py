@@ -148,10 +148,10 @@ def make_controller(
 # of each kind, measured on the main job (a trained agent's for its five seeds in one
 # batch; the residual's includes its LQR + EKF base), and the tasks' typical episode
 # lengths
-_KIND_COST = {"open": 0.5, "random": 0.5, "lqr": 1.0, "lqr_ekf": 3.5, "ppo": 5.0,
-              "residual": 20.0, "time histories": 2.0}
 # the pseudo-kind of the jobs that draw a task's time histories
 HISTORIES = "time histories"
+_KIND_COST = {"open": 0.5, "random": 0.5, "lqr": 1.0, "lqr_ekf": 3.5, "ppo": 5.0,
+              "residual": 20.0, HISTORIES: 2.0}
 _TASK_STEPS = {"Stabilize": 1500, "Recovery": 400, "Landing": 800, "ForcedLanding": 1600}
 
 

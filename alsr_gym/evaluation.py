@@ -644,7 +644,6 @@ def plot_success(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
     plt.close(fig)
 
 
-
 def plot_seeds(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
                levels: tuple[str, ...]) -> bool:
     """``success_per_seed.png``: each trained agent's seeds (their success rates, one dot
@@ -662,10 +661,10 @@ def plot_seeds(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
     kinds = list(dict.fromkeys(r["kind"] for r in seeded))
     fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.8), squeeze=False)
     for ax, task in zip(axes[0], tasks, strict=True):
-        for r_kind in dict.fromkeys(r["kind"] for r in rows if r["task"] == task
-                                    and not r.get("per_seed") and r["kind"] in
-                                    ("lqr", "lqr_ekf")):
-            sel = [r for r in rows if r["task"] == task and r["kind"] == r_kind]
+        for lqr in ("lqr", "lqr_ekf"):
+            sel = [r for r in rows if r["task"] == task and r["kind"] == lqr]
+            if not sel:
+                continue
             ax.plot([levels.index(r["turbulence"]) for r in sel], [r["success"] for r in sel],
                     "--", lw=1, label=sel[0]["controller"])
         for k, kind in enumerate(kinds):
@@ -695,6 +694,7 @@ def plot_seeds(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
     fig.savefig(out / "success_per_seed.png", dpi=110)
     plt.close(fig)
     return True
+
 
 __all__ = [
     "EVALUATION_LEVELS",
