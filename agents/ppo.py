@@ -19,6 +19,7 @@ import json
 import os
 import shutil
 import time
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -209,8 +210,11 @@ def policy_action(model: Any, obs: np.ndarray, deterministic: bool = True) -> np
     a Box action space and no squashed output, without its per-call
     ``set_training_mode(False)``, which walks every module (a fifth of a residual
     agent's evaluation time here); the policy must already be in evaluation mode
-    (:meth:`PPOPolicy.load` puts it there). The same tensors and the same clipping, so
-    the same actions bit for bit (tested); anything else goes through ``predict``."""
+    (:meth:`PPOPolicy.load` puts it there). A deterministic action of a plain MLP actor
+    (:func:`_actor_layers`) is its mean, computed by the actor's layers alone, without
+    the action distribution SB3 builds around it (a third of the network's time per
+    call here). The same tensors and the same clipping, so the same actions bit for bit
+    (tested); anything else goes through ``predict``."""
     import torch
     from gymnasium import spaces
 
@@ -223,10 +227,60 @@ def policy_action(model: Any, obs: np.ndarray, deterministic: bool = True) -> np
     single = obs.ndim == len(policy.observation_space.shape)
     x = torch.as_tensor(obs.reshape((-1, *policy.observation_space.shape)),
                         device=policy.device)
+    layers = _actor_layers(policy) if deterministic else None
     with torch.no_grad():
-        act = policy._predict(x, deterministic=deterministic)
+        if layers is None:
+            act = policy._predict(x, deterministic=deterministic)
+        else:
+            act = x
+            for weight, bias, activation in layers:
+                act = torch.nn.functional.linear(act, weight, bias)
+                if activation is not None:
+                    act = activation(act)
     a = np.clip(act.cpu().numpy().reshape((-1, *space.shape)), space.low, space.high)
     return a[0] if single else a
+
+
+# policy -> its actor's layers (or None), for as long as the policy lives
+_ACTOR_LAYERS: weakref.WeakKeyDictionary[Any, Any] = weakref.WeakKeyDictionary()
+
+
+def _actor_layers(policy: Any) -> tuple[tuple[Any, Any, Any], ...] | None:
+    """The layers of an SB3 actor-critic policy whose deterministic action is a plain
+    MLP of its float observations: a flattening feature extractor on 1-D observations,
+    an actor of Linear layers with tanh or ReLU between them, a diagonal Gaussian action
+    (whose mode is the action net's output). As (weight, bias, activation or None) per
+    Linear, the policy's own parameters; None for any other policy."""
+    import torch
+    from stable_baselines3.common.distributions import DiagGaussianDistribution
+    from stable_baselines3.common.policies import ActorCriticPolicy
+    from stable_baselines3.common.torch_layers import FlattenExtractor
+
+    if policy in _ACTOR_LAYERS:
+        return _ACTOR_LAYERS[policy]
+    found: tuple[tuple[Any, Any, Any], ...] | None = None
+    extractor = getattr(policy, "pi_features_extractor", None)
+    actor = getattr(getattr(policy, "mlp_extractor", None), "policy_net", None)
+    if (type(policy) is ActorCriticPolicy
+            and isinstance(policy.action_dist, DiagGaussianDistribution)
+            and type(extractor) is FlattenExtractor
+            and len(policy.observation_space.shape) == 1
+            and isinstance(actor, torch.nn.Sequential)
+            and type(policy.action_net) is torch.nn.Linear):
+        acts = {torch.nn.Tanh: torch.tanh, torch.nn.ReLU: torch.relu}
+        layers: list[list[Any]] = []
+        for m in [*actor, policy.action_net]:
+            if type(m) is torch.nn.Linear:
+                layers.append([m.weight, m.bias, None])
+            elif type(m) in acts and layers and layers[-1][2] is None:
+                layers[-1][2] = acts[type(m)]
+            else:
+                layers = []
+                break
+        if layers and layers[-1][2] is None:  # the action net's output, unactivated
+            found = tuple(tuple(layer) for layer in layers)  # type: ignore[misc]
+    _ACTOR_LAYERS[policy] = found
+    return found
 
 
 class SeedBlocks:

@@ -411,14 +411,18 @@ class StateEstimator:
         """Predict the filters ``rows`` with the controls u (m, 7) held over the last step,
         then update them with z (m, 16); ``radar_ok`` (m,): the radar had a return.
         Returns their aircraft states (m, 13)."""
-        x, P = self.x[rows], self.P[rows]
-        relin = rows[self._count[rows] % self._every == 0]
-        if len(relin):
-            jf, jh = self.jacobians(self.x[relin], u[np.isin(rows, relin)])
+        # every filter (the usual case after the first step): views, not copies
+        sel: slice | np.ndarray = (slice(None) if np.array_equal(rows, np.arange(len(self.x)))
+                                   else rows)
+        x, P = self.x[sel], self.P[sel]
+        due = self._count[sel] % self._every == 0
+        if due.any():
+            relin = rows[due]
+            jf, jh = self.jacobians(self.x[relin], u[due])
             self._phi[relin] = expm(jf * self.dt)
             self._h[relin] = jh
-        self._count[rows] += 1
-        phi, H = self._phi[rows], self._h[rows].copy()
+        self._count[sel] += 1
+        phi, H = self._phi[sel], self._h[sel].copy()
         x = self.propagate(x, u)
         hx = self.measure(x, u)
         zz = z.copy()
@@ -435,7 +439,10 @@ class StateEstimator:
         r_std = scale * radar.noise_std(np.abs(z[:, 15]))
         r[:, 15] = np.maximum(r_std**2 + (scale * radar.bias_std) ** 2, 1e-8)
         x, P = ekf_predict_update(x, P, phi, self.Q, zz, hx, H, r)
-        self.x[rows], self.P[rows] = x, P
+        if isinstance(sel, slice):
+            self.x, self.P = x, P  # new arrays: no copy back
+        else:
+            self.x[rows], self.P[rows] = x, P
         return x[:, :13].copy()
 
 

@@ -145,3 +145,28 @@ def test_policy_action_is_sb3_predict_bit_for_bit(name: str) -> None:
     pol.model.set_training_mode(True)
     np.testing.assert_array_equal(policy_action(pol.model, obs), want)
     assert pol.model.training is False  # predict put it back in evaluation mode
+
+
+def test_policy_action_runs_a_plain_actor_by_its_layers_and_others_through_sb3() -> None:
+    """The shipped actors are plain MLPs, run by their layers (the deterministic fast
+    path); an actor with an activation the fast path does not know goes through SB3's
+    ``_predict``, with SB3's actions; a stochastic action always does."""
+    import torch
+    from stable_baselines3.common.policies import ActorCriticPolicy
+
+    from agents.ppo import _actor_layers, policy_action
+
+    pol = PPOPolicy.load(CHECKPOINTS / "v1/ppo_stabilize_s0")
+    layers = _actor_layers(pol.model)
+    assert layers is not None and len(layers) == 3
+    assert [a is None for _, _, a in layers] == [False, False, True]
+    other = ActorCriticPolicy(pol.model.observation_space, pol.model.action_space,
+                              lambda _: 1e-3, net_arch=[8], activation_fn=torch.nn.ELU)
+    other.set_training_mode(False)
+    assert _actor_layers(other) is None
+    obs = np.random.default_rng(1).normal(size=(5, pol.mean.shape[0])).astype(np.float32)
+    want, _ = other.predict(obs, deterministic=True)
+    np.testing.assert_array_equal(policy_action(other, obs), want)
+    torch.manual_seed(0)
+    noisy = policy_action(pol.model, obs, deterministic=False)
+    assert noisy.shape == want.shape and not np.array_equal(noisy, policy_action(pol.model, obs))
