@@ -264,7 +264,7 @@ def _actor_layers(policy: Any) -> tuple[tuple[Any, Any, Any], ...] | None:
     if (type(policy) is ActorCriticPolicy
             and isinstance(policy.action_dist, DiagGaussianDistribution)
             and type(extractor) is FlattenExtractor
-            and len(policy.observation_space.shape) == 1
+            and len(policy.observation_space.shape or ()) == 1
             and isinstance(actor, torch.nn.Sequential)
             and type(policy.action_net) is torch.nn.Linear):
         acts = {torch.nn.Tanh: torch.tanh, torch.nn.ReLU: torch.relu}
@@ -278,7 +278,7 @@ def _actor_layers(policy: Any) -> tuple[tuple[Any, Any, Any], ...] | None:
                 layers = []
                 break
         if layers and layers[-1][2] is None:  # the action net's output, unactivated
-            found = tuple(tuple(layer) for layer in layers)  # type: ignore[misc]
+            found = tuple((w, b, a) for w, b, a in layers)
     _ACTOR_LAYERS[policy] = found
     return found
 
