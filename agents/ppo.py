@@ -224,6 +224,7 @@ def policy_action(model: Any, obs: np.ndarray, deterministic: bool = True) -> np
             or getattr(policy, "training", True) or not hasattr(policy, "_predict")):
         a, _ = model.predict(obs, deterministic=deterministic)
         return np.asarray(a)
+    _pin_torch_threads()
     single = obs.ndim == len(policy.observation_space.shape)
     x = torch.as_tensor(obs.reshape((-1, *policy.observation_space.shape)),
                         device=policy.device)
@@ -239,6 +240,26 @@ def policy_action(model: Any, obs: np.ndarray, deterministic: bool = True) -> np
                     act = activation(act)
     a = np.clip(act.cpu().numpy().reshape((-1, *space.shape)), space.low, space.high)
     return a[0] if single else a
+
+
+_TORCH_THREADS_PINNED = False
+
+
+def _pin_torch_threads() -> None:
+    """Set torch's thread count to what it already is, once per process: that fixes
+    MKL's thread count too, which otherwise follows the OpenMP thread count of the
+    calling thread, and a compiled-core kernel's parallel region sets that (to
+    ``NUMBA_NUM_THREADS``) when numba and torch share one OpenMP runtime (torch imported
+    first). MKL splits a GEMM by its thread count and rounds differently with another
+    split, so without this a network's actions for the same observations changed by
+    about 1e-8 after a parallel kernel ran (with ``NUMBA_NUM_THREADS=1``): a residual
+    agent's seeds flown together then differed from their separate runs."""
+    global _TORCH_THREADS_PINNED
+    if not _TORCH_THREADS_PINNED:
+        import torch
+
+        torch.set_num_threads(torch.get_num_threads())
+        _TORCH_THREADS_PINNED = True
 
 
 # policy -> its actor's layers (or None), for as long as the policy lives

@@ -147,6 +147,51 @@ def test_policy_action_is_sb3_predict_bit_for_bit(name: str) -> None:
     assert pol.model.training is False  # predict put it back in evaluation mode
 
 
+_THREADS_SCRIPT = """
+import sys
+import torch  # first: numba's OpenMP layer then shares torch's runtime
+import numpy as np
+import agents.ppo as ppo
+from alsr_gym.dynamics import model
+from alsr_gym.params import alsr_av
+
+if sys.argv[1] == "control":
+    ppo._TORCH_THREADS_PINNED = True  # torch's threads left as they are
+pol = ppo.PPOPolicy.load("checkpoints/v1/residual_recovery_s0")
+obs = np.random.default_rng(0).normal(size=(6, pol.mean.shape[0])).astype(np.float32)
+x = np.zeros((300, 13)); x[:, 0], x[:, 8], x[:, 12] = 40.0, -100.0, 100.0
+u = np.tile([0, 0, 0, 700, 0.12, -0.04, 0.05], (300, 1))
+
+first = ppo.policy_action(pol.model, obs)
+model.derivatives(x, u, alsr_av())  # a parallel kernel (300 rows), one thread
+print(bool(np.array_equal(first, ppo.policy_action(pol.model, obs))))
+"""
+
+
+def test_actions_do_not_follow_the_compiled_cores_thread_count() -> None:
+    """With ``NUMBA_NUM_THREADS=1`` and torch imported first, a parallel kernel sets the
+    shared OpenMP thread count to 1 and, unless torch's thread count is pinned
+    (:func:`agents.ppo._pin_torch_threads`), MKL's with it: the same observations then
+    got other actions (by about 1e-8) after the kernel than before it. Each case in a
+    fresh process; the control (unpinned) is printed, not asserted: whether it differs
+    depends on the OpenMP runtimes present."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+        env.pop(var, None)  # as a fresh shell has them (importing agents sets them)
+    same = {}
+    for mode in ("control", "pinned"):
+        run = subprocess.run([sys.executable, "-c", _THREADS_SCRIPT, mode], cwd=ROOT, env=env,
+                             capture_output=True, text=True, timeout=600)
+        assert run.returncode == 0, run.stderr
+        same[mode] = run.stdout.split()[-1]
+    print(f"the same actions after the kernel: {same}")
+    assert same["pinned"] == "True"
+
+
 def test_policy_action_runs_a_plain_actor_by_its_layers_and_others_through_sb3() -> None:
     """The shipped actors are plain MLPs, run by their layers (the deterministic fast
     path); an actor with an activation the fast path does not know goes through SB3's
