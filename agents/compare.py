@@ -48,6 +48,8 @@ from alsr_gym.evaluation import (
     write_tables,
 )
 
+from .provenance import code_commit, package_versions
+
 # the published checkpoints of each env version
 CHECKPOINTS = {"v0": Path("checkpoints"), "v1": Path("checkpoints/v1")}
 
@@ -531,47 +533,17 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-# the packages whose versions can move a result (the float arithmetic of the physics, the
-# estimator and the policies): run.json records them, constraints-cpu.txt pins them
-RESULT_PACKAGES = ("numpy", "scipy", "numba", "llvmlite", "gymnasium", "torch",
-                   "stable-baselines3", "control", "filterpy")
-
-
-def package_versions() -> dict[str, str | None]:
-    """The installed version of each of :data:`RESULT_PACKAGES` (None: not installed)."""
-    from importlib import metadata
-
-    found: dict[str, str | None] = {}
-    for name in RESULT_PACKAGES:
-        try:
-            found[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            found[name] = None
-    return found
-
-
 def record_run(out: Path, argv: list[str] | None, wall: float, checkpoints: Path) -> None:
     """``run.json`` (the command, wall clock, versions, commit, the checkpoints' seeds and
     configs) and the same in a line at the end of ``comparison.md``."""
     import json
     import os
     import platform
-    import subprocess
 
     import alsr_gym
 
     command = " ".join(["python -m agents.compare", *(sys.argv[1:] if argv is None else argv)])
-    try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                                text=True, check=False).stdout.strip() or None
-        # changes to tracked files, the output folder's own aside
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--",
-                                ".", f":(exclude){out.resolve()}"],
-                               capture_output=True, text=True, check=False).stdout.strip()
-        if commit and dirty:
-            commit += " with uncommitted changes"
-    except OSError:
-        commit = None
+    commit = code_commit(exclude=out)
     agents_used = {}
     for d in sorted(checkpoints.glob("*_s*")) if checkpoints.is_dir() else []:
         cfg = d / "config.json"

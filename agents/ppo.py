@@ -478,7 +478,11 @@ def train(
         sb3_state.load_optimizer(model.policy.optimizer, ck)
         model.num_timesteps = ck.num_timesteps
         model._n_updates = int(ck.manifest.get("n_updates", 0))
+    import platform
+
     from alsr_gym import ENV_VERSION
+
+    from .provenance import code_commit, package_versions
 
     meta: dict[str, Any] = {
         "config": config.to_dict(),
@@ -486,6 +490,11 @@ def train(
         "env_version": ENV_VERSION,
         "resumed_from": str(ck.path) if ck is not None else None,
         "started": time.strftime("%Y-%m-%dT%H:%M:%S"),
+        # what the run reproduces on: training is chaotic in the float arithmetic, so the
+        # same config and seed give this agent only with these versions
+        "commit": code_commit(exclude=run_dir),
+        "python": platform.python_version(),
+        "packages": package_versions(),
     }
     checkpoint.write_json_atomic(run_dir / "config.json", meta)
     curve_path = run_dir / "learning_curve.csv"

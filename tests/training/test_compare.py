@@ -14,6 +14,7 @@ pytest.importorskip("stable_baselines3")
 pytest.importorskip("control")
 
 from agents import compare
+from agents.provenance import RESULT_PACKAGES
 
 
 def test_workers_give_the_same_tables(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -30,7 +31,7 @@ def test_workers_give_the_same_tables(tmp_path: Path, capsys: pytest.CaptureFixt
     assert run["command"].startswith("python -m agents.compare") and run["wall_clock_s"] > 0
     # the versions that can move a result, as installed (numpy's is the one imported)
     assert run["packages"]["numpy"] == np.__version__ and set(run["packages"]) == set(
-        compare.RESULT_PACKAGES)
+        RESULT_PACKAGES)
     md = (tmp_path / "two" / "comparison.md").read_text()
     assert "Written by `python -m agents.compare" in md
 

@@ -89,6 +89,13 @@ def test_fixed_seed_reproduces_the_run(tmp_path: Path) -> None:
     pb = checkpoint.read(tmp_path / "b" / "model").arrays["policy.npz"]
     assert pa.keys() == pb.keys()
     assert all(np.array_equal(pa[k], pb[k]) for k in pa)
+    # ... on the versions the run records (another numpy or torch build: another agent)
+    from agents.provenance import RESULT_PACKAGES
+
+    meta = json.loads((tmp_path / "a" / "config.json").read_text())
+    assert set(meta["packages"]) == set(RESULT_PACKAGES)
+    assert meta["packages"]["numpy"] == np.__version__
+    assert meta["python"].count(".") == 2 and "commit" in meta
 
 
 @pytest.mark.training
