@@ -77,6 +77,36 @@ def test_shipped_checkpoint_reproduces_its_metrics(name: str, entry: dict) -> No
     assert np.isfinite(s.metrics["return"][1])
 
 
+# the v1 agents trained before runs recorded their versions (docs/checkpoints.md): 30 M
+# and 36 M steps a seed, hours of this project's two cores each
+UNRECORDED = {f"ppo_{task}_s{seed}" for task in ("landing", "forcedlanding") for seed in range(3)}
+
+
+def test_shipped_v1_agents_record_what_they_reproduce_on() -> None:
+    """Every v1 agent's config.json names the commit, Python and package versions its
+    training reproduces on, those constraints-cpu.txt pins, but the agents listed above
+    (which the docs name); a run published without them, or trained on other versions,
+    fails here."""
+    from agents.provenance import RESULT_PACKAGES
+
+    docs = (ROOT / "docs" / "checkpoints.md").read_text()
+    # ... and they are the versions the README's install pins
+    pins = dict(line.split("==") for line in (ROOT / "constraints-cpu.txt").read_text()
+                .splitlines() if "==" in line and not line.startswith("#"))
+    folders = sorted(p.parent for p in (CHECKPOINTS / "v1").glob("*/config.json"))
+    assert len(folders) >= 35
+    for folder in folders:
+        meta = json.loads((folder / "config.json").read_text())
+        if folder.name in UNRECORDED:
+            assert "packages" not in meta, f"{folder.name} records its versions: unlist it"
+            assert folder.name in docs, f"docs/checkpoints.md does not list {folder.name}"
+            continue
+        assert set(meta.get("packages", ())) == set(RESULT_PACKAGES), folder.name
+        recorded = {k: (v or "").split("+")[0] for k, v in meta["packages"].items()}
+        assert all(recorded[k] == v.split("+")[0] for k, v in pins.items()), folder.name
+        assert meta["python"].count(".") == 2 and meta["commit"], folder.name
+
+
 @pytest.mark.training
 def test_fixed_seed_reproduces_the_run(tmp_path: Path) -> None:
     from agents import checkpoint
