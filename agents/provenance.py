@@ -47,3 +47,16 @@ def code_commit(exclude: Path | None = None) -> str | None:
     if not commit:
         return None
     return commit + (" with uncommitted changes" if dirty else "")
+
+
+def version_differences(meta: dict[str, object]) -> list[str]:
+    """How the versions a training run recorded (its ``config.json``'s ``packages``)
+    differ from this install's: one ``"name: trained on A, installed B"`` per package,
+    ``["no version record"]`` for a run that predates the record; empty where its
+    training reproduces here."""
+    recorded = meta.get("packages")
+    if not isinstance(recorded, dict):
+        return ["no version record"]
+    here = package_versions()
+    return [f"{name}: trained on {recorded.get(name)}, installed {here[name]}"
+            for name in RESULT_PACKAGES if recorded.get(name) != here[name]]

@@ -9,7 +9,9 @@ docs/checkpoints.md), its ``config.json`` (config, seed, wall clock, throughput,
 env version and which checkpoint was shipped added) and ``learning_curve.csv`` are
 copied to ``DEST/<run name>/``; every run is checked before anything is written; the
 shipped model is scored on 20 light-turbulence cases of the validation split and the
-figures go to ``DEST/published.json``, which ``tests/training`` checks. (The first
+figures go to ``DEST/published.json``, which ``tests/training`` checks. A run whose
+``config.json`` records other package versions than this install's, or none, is shipped
+with a warning naming them: its training does not reproduce here. (The first
 release's checkpoints in ``checkpoints/`` were published from ``model/`` on the v0 set.)
 """
 
@@ -26,6 +28,7 @@ from alsr_gym import ENV_VERSION
 from alsr_gym.evaluation import evaluate_batch, summarize
 
 from .ppo import PPOPolicy
+from .provenance import version_differences
 
 FILES = ("config.json", "learning_curve.csv")
 CASES = 20
@@ -77,6 +80,12 @@ def publish(runs: list[str], dest: str | Path = "checkpoints/v1",
                 os.rename(out, old)
             os.rename(stage, out)
             shutil.rmtree(old, ignore_errors=True)
+        differs = version_differences(meta)
+        if differs:
+            # shipped all the same (its evaluation reproduces from the weights), but its
+            # training, by its config and seed, gives another agent on this install
+            print(f"warning: {src.name}: its training does not reproduce on this install "
+                  f"({'; '.join(differs)})", file=sys.stderr)
         pol = PPOPolicy.load(out)
         task = ck.task
         s = summarize(evaluate_batch(pol, task, LEVEL, CASES, set_version=SET[0], split=SET[1]))

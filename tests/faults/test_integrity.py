@@ -77,6 +77,39 @@ def test_publish_copies_a_verified_checkpoint(fx: P.Fixtures, monkeypatch: pytes
     assert left == {fx.run.name, "published.json"}  # no temporary folders left behind
 
 
+def test_publish_warns_when_the_training_does_not_reproduce_here(
+        fx: P.Fixtures, monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    """A run recorded on this install publishes silently; one trained on another numpy,
+    or before runs recorded their versions, is shipped with a warning that says so."""
+    import shutil
+
+    from agents import publish
+
+    monkeypatch.setattr(publish, "CASES", 1)
+    run = tmp_path / fx.run.name
+    shutil.copytree(fx.run, run)
+    meta = json.loads((run / "config.json").read_text())
+
+    def published_with(packages: dict | None) -> str:  # type: ignore[type-arg]
+        m = dict(meta)
+        if packages is None:
+            m.pop("packages", None)
+        else:
+            m["packages"] = packages
+        (run / "config.json").write_text(json.dumps(m))
+        err = io.StringIO()
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
+            publish.publish([str(run)], dest=tmp_path / "shelf", which="model")
+        return err.getvalue()
+
+    assert published_with(meta["packages"]) == ""
+    assert f"{run.name}: its training does not reproduce on this install" in (
+        published_with({**meta["packages"], "numpy": "1.26.4"}))
+    assert f"numpy: trained on 1.26.4, installed {np.__version__}" in (
+        published_with({**meta["packages"], "numpy": "1.26.4"}))
+    assert "(no version record)" in published_with(None)
+
+
 def test_sb3_env_method_reset_honours_indices() -> None:
     from alsr_gym.envs.sb3 import AutogyroSB3VecEnv
 
