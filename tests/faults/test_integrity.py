@@ -90,7 +90,7 @@ def test_publish_warns_when_the_training_does_not_reproduce_here(
     shutil.copytree(fx.run, run)
     meta = json.loads((run / "config.json").read_text())
 
-    def published_with(packages: dict | None) -> str:  # type: ignore[type-arg]
+    def published_with(packages: dict[str, str | None] | None) -> str:
         m = dict(meta)
         if packages is None:
             m.pop("packages", None)
