@@ -10,9 +10,10 @@ torch thread per job). Without ``--address`` Ray starts an embedded local instan
 ``--workers`` CPUs (default: all of this machine's); with one, the jobs go to that
 cluster (whose workers must have this package installed). The sweep is resumable: a
 finished job is skipped, an interrupted one continues from its newest checkpoint. Jobs
-are started longest first; progress and the estimated time left (from every job's steps,
-the running ones' read from their learning curves) are printed as jobs finish and every
-5 min, and ``OUT/sweep.json`` lists every job's outcome.
+are started longest first; progress and the estimated time left are printed as jobs
+finish and every 5 min (each job's steps left at the rate of its agent and task, read from
+the learning curves, scheduled on the workers), and ``OUT/sweep.json`` lists every job's
+outcome.
 """
 
 from __future__ import annotations
@@ -109,6 +110,55 @@ def steps_recorded(folder: Path) -> int:
         return 0
 
 
+def rate_of(folder: Path) -> float | None:
+    """A running job's training rate in steps per second (its evaluations included), from
+    its learning curve's newest two rows (one alone: from the job's start); None without
+    a row. The job's own pace, whatever else shares the machine."""
+    try:
+        lines = (folder / "learning_curve.csv").read_text().splitlines()[1:]
+        rows = [(int(r.split(",")[0]), float(r.split(",")[1])) for r in lines[-2:]]
+    except (OSError, ValueError, IndexError):
+        return None
+    (s0, t0), (s1, t1) = [(0, 0.0), *rows][-2:] if rows else ((0, 0.0), (0, 0.0))
+    return (s1 - s0) / (t1 - t0) if t1 > t0 and s1 > s0 else None
+
+
+def schedule_left(running: list[float], pending: list[float], workers: int) -> float:
+    """Seconds until the last job ends: the running jobs' seconds left on their workers,
+    then each pending job, in order, on the first worker to come free."""
+    import heapq
+
+    free = sorted(running)[:workers] + [0.0] * max(workers - len(running), 0)
+    heapq.heapify(free)
+    for d in pending:
+        heapq.heappush(free, heapq.heappop(free) + d)
+    return max(free, default=0.0)
+
+
+def estimate_left(jobs: list[Job], running: set[str], steps: dict[str, int],
+                  rates: dict[str, float], workers: int) -> float | None:
+    """Seconds left for ``jobs`` (the unfinished ones, in start order; ``running`` names
+    those training now, ``steps`` the steps each has reached): each job's steps left at
+    its rate in steps per second: its own (``rates``, by job name, finished jobs' too)
+    where it has one, else the mean of its agent and task's, else of all (plain PPO
+    Stabilize's steps cost about 2.5 times a residual job's here). None before any job
+    has a rate."""
+    if not rates:
+        return None
+    kinds: dict[str, list[float]] = {}  # by agent and task: a name less its seed
+    for name, rate in rates.items():
+        kinds.setdefault(name.rsplit("_s", 1)[0], []).append(rate)
+    mean = sum(rates.values()) / len(rates)
+
+    def seconds(j: Job) -> float:
+        kind = kinds.get(j.name.rsplit("_s", 1)[0])
+        rate = rates.get(j.name) or (sum(kind) / len(kind) if kind else mean)
+        return max(j.config.total_timesteps - steps.get(j.name, 0), 0) / rate
+
+    return schedule_left([seconds(j) for j in jobs if j.name in running],
+                         [seconds(j) for j in jobs if j.name not in running], workers)
+
+
 def time_left(elapsed: float, done: float, total: float) -> str:
     """The estimate of the time left, from the steps trained so far (of every job, the
     running ones' included: jobs run side by side) at the rate so far."""
@@ -148,6 +198,8 @@ def sweep(jobs: list[Job], out: Path, workers: int | None, address: str | None) 
     pending = {remote.remote(j, str(out)): j for j in todo}
     t0 = time.perf_counter()
     outcomes: list[Any] = []
+    workers_n = max(int(ray.cluster_resources().get("CPU", 1)), 1)
+    rates: dict[str, float] = {}  # steps per second of the jobs that have trained
     try:
         while pending:
             ready, _ = ray.wait(list(pending), num_returns=1, timeout=PROGRESS_EVERY_S)
@@ -158,17 +210,30 @@ def sweep(jobs: list[Job], out: Path, workers: int | None, address: str | None) 
                 except Exception as e:
                     res = {"job": job.name, "state": f"failed: {e}"}
                 outcomes.append(res)
+                if res.get("state") == "trained" and res.get("wall_clock_s", 0) > 0:
+                    trained = max(res["timesteps"] - start[job.name], 1)
+                    rates[job.name] = trained / res["wall_clock_s"]
                 (out / "sweep.json").write_text(json.dumps(outcomes, indent=1) + "\n")
                 head = f"sweep: {len(outcomes)}/{len(todo)} {res['job']} {res['state']}"
             else:
                 head = f"sweep: {len(outcomes)}/{len(todo)} done"
             running = {j.name for j in pending.values()}
-            done = sum(work[n] if n not in running else
-                       min(max(steps_recorded(out / n) - start[n], 0), work[n])
-                       for n in work)
+            reached = {n: steps_recorded(out / n) if n in running else start[n] for n in work}
+            for name in running:
+                rate = rate_of(out / name)
+                if rate is not None:
+                    rates[name] = rate
             elapsed = time.perf_counter() - t0
-            print(f"{head} ({elapsed / 60:.1f} min so far, "
-                  f"{time_left(elapsed, done, sum(work.values()))})", flush=True)
+            ended = {o["job"] for o in outcomes}
+            left = estimate_left([j for j in todo if j.name not in ended], running, reached,
+                                 rates, workers_n)
+            if left is None:  # no curve to read (a cluster without a shared folder)
+                done = sum(work[n] if n not in running else
+                           min(max(reached[n] - start[n], 0), work[n]) for n in work)
+                eta = time_left(elapsed, done, sum(work.values()))
+            else:
+                eta = f"about {left / 60:.0f} min left"
+            print(f"{head} ({elapsed / 60:.1f} min so far, {eta})", flush=True)
     finally:
         ray.shutdown()
     return outcomes

@@ -69,6 +69,42 @@ def test_sweep_time_left_counts_the_running_jobs(tmp_path: Path) -> None:
     assert sweep.time_left(60.0, 0.0, 3.0) == "time left not known yet"
 
 
+def test_sweep_estimate_schedules_each_kind_at_its_rate(tmp_path: Path) -> None:
+    """The estimate runs each job's steps left at its agent and task's rate on the
+    workers. The steps-only estimate said 433 min at 5 min into a 90-min sweep (25 jobs:
+    PPO Stabilize's steps at 2.1 k/s, the residual jobs' at 5.5 k/s, rates read only at
+    each 200 k-step row)."""
+    assert sweep.schedule_left([], [3.0, 1.0, 1.0], 2) == 3.0
+    assert sweep.schedule_left([2.0, 1.0], [1.0, 1.0], 2) == 3.0
+    assert sweep.schedule_left([], [], 2) == 0.0
+    jobs = sweep.jobs_of(["Stabilize"], ["ppo", "residual"], [0, 1, 2, 3], {})
+    ppo = [j for j in jobs if j.agent == "ppo"][:2]  # 3 M steps each
+    res = [j for j in jobs if j.agent == "residual"]  # 1 M
+    running = {j.name for j in ppo}
+    steps = {j.name: 1_000_000 for j in ppo}
+    rates = {j.name: 2000.0 for j in ppo}
+    todo = ppo + res
+    # the residual jobs at the PPO rate until one has its own: 1000 s + 2 x 500 s
+    assert sweep.estimate_left(todo, running, steps, rates, 2) == pytest.approx(2000.0)
+    # one residual job finished at 5000 steps/s: the other three at its rate,
+    # 1000 s + 2 x 200 s on one worker
+    done = {**rates, res[0].name: 5000.0}
+    assert sweep.estimate_left(ppo + res[1:], running, steps, done, 2) == (
+        pytest.approx(1400.0))
+    assert sweep.estimate_left(todo, running, steps, {}, 2) is None
+    # a running job's rate from its newest two rows (its evaluations included)
+    run = tmp_path / "ppo_stabilize_s0"
+    assert sweep.rate_of(run) is None
+    run.mkdir()
+    (run / "learning_curve.csv").write_text(
+        "timesteps,wall_s,eval_success,eval_return\n200000,100.0,0.9,90.0\n")
+    assert sweep.rate_of(run) == pytest.approx(2000.0)
+    (run / "learning_curve.csv").write_text(
+        "timesteps,wall_s,eval_success,eval_return\n200000,100.0,0.9,90.0\n"
+        "400000,140.0,0.9,90.0\n")
+    assert sweep.rate_of(run) == pytest.approx(5000.0)
+
+
 def test_zoo_file_is_the_configs() -> None:
     """The shipped rl-zoo3 file is what agents.zoo renders from CONFIGS, and it parses
     to the configs' values."""
