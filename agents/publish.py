@@ -11,7 +11,7 @@ copied to ``DEST/<run name>/``; every run is checked before anything is written;
 shipped model is scored on 20 light-turbulence cases of the validation split and the
 figures go to ``DEST/published.json``, which ``tests/training`` checks. A run whose
 ``config.json`` records other package versions than this install's, or none, is shipped
-with a warning naming them: its training does not reproduce here. (The first
+with a warning naming them: its training may not reproduce here. (The first
 release's checkpoints in ``checkpoints/`` were published from ``model/`` on the v0 set.)
 """
 
@@ -84,7 +84,7 @@ def publish(runs: list[str], dest: str | Path = "checkpoints/v1",
         if differs:
             # shipped all the same (its evaluation reproduces from the weights), but its
             # training, by its config and seed, gives another agent on this install
-            print(f"warning: {src.name}: its training does not reproduce on this install "
+            print(f"warning: {src.name}: its training may not reproduce on this install "
                   f"({'; '.join(differs)})", file=sys.stderr)
         pol = PPOPolicy.load(out)
         task = ck.task

@@ -103,7 +103,7 @@ def test_publish_warns_when_the_training_does_not_reproduce_here(
         return err.getvalue()
 
     assert published_with(meta["packages"]) == ""
-    assert f"{run.name}: its training does not reproduce on this install" in (
+    assert f"{run.name}: its training may not reproduce on this install" in (
         published_with({**meta["packages"], "numpy": "1.26.4"}))
     assert f"numpy: trained on 1.26.4, installed {np.__version__}" in (
         published_with({**meta["packages"], "numpy": "1.26.4"}))
