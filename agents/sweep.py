@@ -125,12 +125,13 @@ def rate_of(folder: Path) -> float | None:
 
 def schedule_left(running: list[float], pending: list[float], workers: int) -> float:
     """Seconds until the last job ends: the running jobs' seconds left on their workers,
-    then each pending job, in order, on the first worker to come free."""
+    then each pending job, in order, on the first worker to come free (running jobs
+    beyond the workers wait first)."""
     import heapq
 
     free = sorted(running)[:workers] + [0.0] * max(workers - len(running), 0)
     heapq.heapify(free)
-    for d in pending:
+    for d in sorted(running)[workers:] + list(pending):
         heapq.heappush(free, heapq.heappop(free) + d)
     return max(free, default=0.0)
 
@@ -217,8 +218,12 @@ def sweep(jobs: list[Job], out: Path, workers: int | None, address: str | None) 
                 head = f"sweep: {len(outcomes)}/{len(todo)} {res['job']} {res['state']}"
             else:
                 head = f"sweep: {len(outcomes)}/{len(todo)} done"
-            running = {j.name for j in pending.values()}
-            reached = {n: steps_recorded(out / n) if n in running else start[n] for n in work}
+            queued = {j.name for j in pending.values()}  # running or waiting for a worker
+            reached = {n: steps_recorded(out / n) if n in queued else start[n] for n in work}
+            # running: the queued jobs whose curves have moved (Ray does not say which of
+            # them hold a worker; one that has just started counts as waiting)
+            running = {j.name for j in todo if j.name in queued
+                       and reached[j.name] > start[j.name]}
             for name in running:
                 rate = rate_of(out / name)
                 if rate is not None:
@@ -228,7 +233,7 @@ def sweep(jobs: list[Job], out: Path, workers: int | None, address: str | None) 
             left = estimate_left([j for j in todo if j.name not in ended], running, reached,
                                  rates, workers_n)
             if left is None:  # no curve to read (a cluster without a shared folder)
-                done = sum(work[n] if n not in running else
+                done = sum(work[n] if n not in queued else
                            min(max(reached[n] - start[n], 0), work[n]) for n in work)
                 eta = time_left(elapsed, done, sum(work.values()))
             else:

@@ -77,6 +77,9 @@ def test_sweep_estimate_schedules_each_kind_at_its_rate(tmp_path: Path) -> None:
     assert sweep.schedule_left([], [3.0, 1.0, 1.0], 2) == 3.0
     assert sweep.schedule_left([2.0, 1.0], [1.0, 1.0], 2) == 3.0
     assert sweep.schedule_left([], [], 2) == 0.0
+    # more running than workers: the extra ones wait (not dropped: it said 57 min where
+    # a queued job of 61 min was still to start after two of 55)
+    assert sweep.schedule_left([55.0, 55.0, 61.0], [], 2) == 116.0
     jobs = sweep.jobs_of(["Stabilize"], ["ppo", "residual"], [0, 1, 2, 3], {})
     ppo = [j for j in jobs if j.agent == "ppo"][:2]  # 3 M steps each
     res = [j for j in jobs if j.agent == "residual"]  # 1 M
