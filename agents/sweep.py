@@ -99,27 +99,32 @@ def run_job(job: Job, out: str) -> dict[str, Any]:
 PROGRESS_EVERY_S = 300.0
 
 
+def curve_tail(folder: Path) -> list[tuple[int, float]]:
+    """(steps, seconds) of a run folder's newest two learning-curve rows, oldest first;
+    empty without a row (no folder, a header only, a row cut off mid-write)."""
+    try:
+        lines = (folder / "learning_curve.csv").read_text().splitlines()[1:]
+        return [(int(r.split(",")[0]), float(r.split(",")[1])) for r in lines[-2:]]
+    except (OSError, ValueError, IndexError):
+        return []
+
+
 def steps_recorded(folder: Path) -> int:
     """The steps a run folder's learning curve has reached, 0 without one: a running job's
     progress where the driver can read its folder (on a cluster without a shared folder
     the running jobs count as not started, and the estimate waits for them to finish)."""
-    try:
-        rows = (folder / "learning_curve.csv").read_text().splitlines()
-        return int(rows[-1].split(",")[0])
-    except (OSError, ValueError, IndexError):
-        return 0
+    tail = curve_tail(folder)
+    return tail[-1][0] if tail else 0
 
 
 def rate_of(folder: Path) -> float | None:
     """A running job's training rate in steps per second (its evaluations included), from
     its learning curve's newest two rows (one alone: from the job's start); None without
     a row. The job's own pace, whatever else shares the machine."""
-    try:
-        lines = (folder / "learning_curve.csv").read_text().splitlines()[1:]
-        rows = [(int(r.split(",")[0]), float(r.split(",")[1])) for r in lines[-2:]]
-    except (OSError, ValueError, IndexError):
+    tail = curve_tail(folder)
+    if not tail:
         return None
-    (s0, t0), (s1, t1) = [(0, 0.0), *rows][-2:] if rows else ((0, 0.0), (0, 0.0))
+    (s0, t0), (s1, t1) = [(0, 0.0), *tail][-2:]
     return (s1 - s0) / (t1 - t0) if t1 > t0 and s1 > s0 else None
 
 
