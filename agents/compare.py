@@ -395,7 +395,7 @@ def learning_curves(out: Path, tasks: tuple[str, ...], checkpoints: Path) -> Non
 
 
 _TEXT_COLUMNS = ("task", "controller", "kind", "turbulence", "env_version", "preset",
-                 "evaluation_set", "per_seed", "seeds")
+                 "evaluation_set", "per_seed", "seeds", "case_success", "wind")
 # --evaluation-set: the set (its split) -> split argument
 EVALUATION_SETS = {"v1/test": "test", "v1/validation": "validation", "v0": None}
 

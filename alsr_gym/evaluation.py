@@ -394,6 +394,45 @@ def seed_interval(
     return point, float(lo), float(hi)
 
 
+def paired_difference(
+    a: np.ndarray, b: np.ndarray, n_boot: int = 2000, seed: int = 0, level: float = 0.95
+) -> tuple[float, float, float]:
+    """The IQM over training seeds of ``a``'s per-seed means less ``b``'s, for two
+    controllers that flew the same cases (``a``: (seeds, cases), ``b``: (seeds, cases),
+    e.g. success as 0/1; a controller without seeds is one row), with a paired two-level
+    percentile bootstrap interval: each resample draws one set of cases for both (their
+    case-to-case luck cancels, as in a paired test) and each side's seeds independently.
+    With one row each it is the percentile bootstrap of the mean per-case difference.
+    Returns (difference, low, high)."""
+    A, B = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if A.ndim != 2 or B.ndim != 2 or A.size == 0 or B.size == 0 or A.shape[1] != B.shape[1]:
+        raise ValueError("a and b must be (seeds, cases) over the same cases, got shapes "
+                         f"{A.shape} and {B.shape}")
+    rng = np.random.default_rng(seed)
+    pick_e = rng.integers(0, A.shape[1], size=(n_boot, A.shape[1]))
+
+    def boot_iqm(m: np.ndarray) -> np.ndarray:
+        n_s = m.shape[0]
+        means = m[:, pick_e].mean(axis=2).T  # (n_boot, seeds): per-seed means
+        picked = np.take_along_axis(means, rng.integers(0, n_s, size=(n_boot, n_s)), axis=1)
+        picked.sort(axis=1)
+        k = int(math.floor(0.25 * n_s))
+        return picked[:, k : n_s - k].mean(axis=1)
+
+    stat = boot_iqm(A) - boot_iqm(B)
+    lo, hi = np.quantile(stat, [(1 - level) / 2, (1 + level) / 2])
+    return iqm(A.mean(axis=1)) - iqm(B.mean(axis=1)), float(lo), float(hi)
+
+
+def case_successes(row: dict[str, Any]) -> np.ndarray | None:
+    """A :func:`score` row's per-case successes, (seeds, cases) of 0/1 (one row without
+    seeds); None where the row does not hold them (a table written before they were)."""
+    text = str(row.get("case_success") or "")
+    if not text:
+        return None
+    return np.array([[c == "1" for c in part] for part in text.split()], dtype=float)
+
+
 # ------------------------------------------------------------------ comparison tables
 def run_set(
     controller: Any,
@@ -500,6 +539,9 @@ def score(
                     "n": s.n,
                     "seeds": len(runs) if isinstance(made, list) else "",
                 }
+                # each case's success, seed by seed: the head-to-head tables pair them
+                row["case_success"] = " ".join(
+                    "".join("1" if ep["success"] else "0" for ep in r[level]) for r in runs)
                 if isinstance(made, list):
                     succ = np.array([[ep["success"] for ep in r[level]] for r in runs], float)
                     point, lo, hi = seed_interval(succ)
@@ -603,7 +645,67 @@ def write_tables(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
             ref = sel.get("moderate", next(iter(sel.values())))
             md.append(f"| {name} | " + " | ".join(cells) + f" | {task_metric(task, ref)} |")
         md.append("")
+    md += head_to_head(rows, tasks, levels)
     (out / f"{stem}.md").write_text("\n".join(md) + "\n")
+
+
+# the head-to-head tables: each trained agent against this reference
+HEAD_TO_HEAD_REFERENCE = "lqr_ekf"
+HEAD_TO_HEAD_KINDS = ("ppo", "residual")
+
+
+def head_to_head(rows: list[dict[str, Any]], tasks: tuple[str, ...],
+                 levels: tuple[str, ...]) -> list[str]:
+    """The markdown of the trained agents against the LQR + EKF on the same cases: the
+    difference in success (percentage points) with its paired interval
+    (:func:`paired_difference`), and the cases won and lost (landed by most of the
+    agent's seeds and not by the reference, and the reverse); [] where the rows hold no
+    per-case successes or no pair."""
+    def by_level(task: str, kind: str) -> dict[str, np.ndarray]:
+        cases = {str(r["turbulence"]): case_successes(r) for r in rows
+                 if r["task"] == task and r["kind"] == kind}
+        return {lv: c for lv, c in cases.items() if c is not None}
+
+    md: list[str] = []
+    for task in tasks:
+        ref = by_level(task, HEAD_TO_HEAD_REFERENCE)
+        lines = []
+        for kind in HEAD_TO_HEAD_KINDS:
+            mine = by_level(task, kind)
+            cells = []
+            for lv in levels:
+                if lv not in mine or lv not in ref or mine[lv].shape[1] != ref[lv].shape[1]:
+                    cells.append("-")
+                    continue
+                # in points, rounding error (and a negative zero) dropped
+                d, lo, hi = (round(100 * v, 6) + 0.0
+                             for v in paired_difference(mine[lv], ref[lv]))
+                verdict = "better" if lo > 0 else "worse" if hi < 0 else "tie"
+                # by majority over the seeds (one seed: its outcome)
+                pa, pb = mine[lv].mean(axis=0) > 0.5, ref[lv].mean(axis=0) > 0.5
+                cells.append(f"{d:+.0f} [{lo:+.0f}, {hi:+.0f}] {verdict} "
+                             f"({int((pa & ~pb).sum())} / {int((pb & ~pa).sum())})")
+            if any(c != "-" for c in cells):
+                name = next(r["controller"] for r in rows if r["task"] == task
+                            and r["kind"] == kind)
+                lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        if lines:
+            if not md:
+                md += [
+                    "## Head to head: the trained agents against the LQR + EKF",
+                    "",
+                    "The same cases flown by both: the agent's success (the IQM over its "
+                    "seeds) less the LQR + EKF's, in percentage points, with a 95 % paired "
+                    "bootstrap interval (the same resampled cases for both, each side's "
+                    "seeds resampled too; 2000 resamples): *better* or *worse* where the "
+                    "interval excludes 0, else *tie*; in brackets the cases won / lost (a success "
+                    "for most of the agent's seeds and a miss for the LQR + EKF, and the "
+                    "reverse).",
+                    "",
+                ]
+            md += [f"### {task}", "", "| agent | " + " | ".join(levels) + " |",
+                   "|---" * (len(levels) + 1) + "|", *lines, ""]
+    return md
 
 
 def plot_success(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],

@@ -68,6 +68,9 @@ def test_score_and_tables_on_a_real_env(tmp_path: Path) -> None:
     )
     md = (tmp_path / "comparison.md").read_text()
     assert "| open loop | 0 % [0-66] | no recovery, altitude loss" in md
+    # each case's outcome is kept, for the paired head-to-head tables
+    assert got[0]["case_success"] == "00"
+    assert ev.case_successes(got[0]).tolist() == [[0.0, 0.0]]
 
 
 def test_run_episode_returns_the_env_metrics() -> None:
