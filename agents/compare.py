@@ -41,6 +41,7 @@ from alsr_gym.envs import EVALUATION_LEVELS, evaluation_set
 from alsr_gym.evaluation import (
     RandomPolicy,
     ZeroPolicy,
+    plot_head_to_head,
     plot_seeds,
     plot_success,
     run_set,
@@ -339,11 +340,13 @@ def plots(
     split: str | None = "test",
     wind: tuple[float, float, float] | None = None,
 ) -> None:
-    """Success against turbulence, the trained agents' seeds (:func:`plot_seeds`);
+    """Success against turbulence, the trained agents' seeds (:func:`plot_seeds`) and
+    their head-to-head differences from the LQR + EKF (:func:`plot_head_to_head`);
     optionally the time histories (:func:`time_histories`, one task after the other); the
     learning curves where ``rows`` score trained agents."""
     plot_success(out, rows, tasks, levels, kinds)
     plot_seeds(out, rows, tasks, levels)
+    plot_head_to_head(out, rows, tasks, levels)
     if histories:
         t0 = time.perf_counter()
         for task in tasks:

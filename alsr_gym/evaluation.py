@@ -654,58 +654,119 @@ HEAD_TO_HEAD_REFERENCE = "lqr_ekf"
 HEAD_TO_HEAD_KINDS = ("ppo", "residual")
 
 
-def head_to_head(rows: list[dict[str, Any]], tasks: tuple[str, ...],
-                 levels: tuple[str, ...]) -> list[str]:
-    """The markdown of the trained agents against the LQR + EKF on the same cases: the
-    difference in success (percentage points) with its paired interval
-    (:func:`paired_difference`), and the cases won and lost (landed by most of the
-    agent's seeds and not by the reference, and the reverse); [] where the rows hold no
-    per-case successes or no pair."""
-    def by_level(task: str, kind: str) -> dict[str, np.ndarray]:
-        cases = {str(r["turbulence"]): case_successes(r) for r in rows
-                 if r["task"] == task and r["kind"] == kind}
-        return {lv: c for lv, c in cases.items() if c is not None}
+def head_to_head_pairs(rows: list[dict[str, Any]], tasks: tuple[str, ...],
+                       levels: tuple[str, ...]) -> list[dict[str, Any]]:
+    """Each trained agent against the LQR + EKF on the same cases, per task and level:
+    ``difference`` in success with its paired interval (``low``, ``high``;
+    :func:`paired_difference`), in percentage points, and the cases ``won`` and ``lost``
+    (landed by most of the agent's seeds and not by the reference, and the reverse);
+    only where both rows hold per-case successes over the same cases."""
+    def by_level(task: str, kind: str) -> dict[str, tuple[str, np.ndarray]]:
+        found = {}
+        for r in rows:
+            cases = case_successes(r) if r["task"] == task and r["kind"] == kind else None
+            if cases is not None:
+                found[str(r["turbulence"])] = (str(r["controller"]), cases)
+        return found
 
-    md: list[str] = []
+    out = []
     for task in tasks:
         ref = by_level(task, HEAD_TO_HEAD_REFERENCE)
-        lines = []
         for kind in HEAD_TO_HEAD_KINDS:
-            mine = by_level(task, kind)
-            cells = []
-            for lv in levels:
-                if lv not in mine or lv not in ref or mine[lv].shape[1] != ref[lv].shape[1]:
-                    cells.append("-")
+            for lv, (name, mine) in by_level(task, kind).items():
+                if lv not in levels or lv not in ref or mine.shape[1] != ref[lv][1].shape[1]:
                     continue
+                theirs = ref[lv][1]
                 # in points, rounding error (and a negative zero) dropped
-                d, lo, hi = (round(100 * v, 6) + 0.0
-                             for v in paired_difference(mine[lv], ref[lv]))
-                verdict = "better" if lo > 0 else "worse" if hi < 0 else "tie"
+                d, lo, hi = (round(100 * v, 6) + 0.0 for v in paired_difference(mine, theirs))
                 # by majority over the seeds (one seed: its outcome)
-                pa, pb = mine[lv].mean(axis=0) > 0.5, ref[lv].mean(axis=0) > 0.5
-                cells.append(f"{d:+.0f} [{lo:+.0f}, {hi:+.0f}] {verdict} "
-                             f"({int((pa & ~pb).sum())} / {int((pb & ~pa).sum())})")
-            if any(c != "-" for c in cells):
-                name = next(r["controller"] for r in rows if r["task"] == task
-                            and r["kind"] == kind)
-                lines.append(f"| {name} | " + " | ".join(cells) + " |")
-        if lines:
-            if not md:
-                md += [
-                    "## Head to head: the trained agents against the LQR + EKF",
-                    "",
-                    "The same cases flown by both: the agent's success (the IQM over its "
-                    "seeds) less the LQR + EKF's, in percentage points, with a 95 % paired "
-                    "bootstrap interval (the same resampled cases for both, each side's "
-                    "seeds resampled too; 2000 resamples): *better* or *worse* where the "
-                    "interval excludes 0, else *tie*; in brackets the cases won / lost (a success "
-                    "for most of the agent's seeds and a miss for the LQR + EKF, and the "
-                    "reverse).",
-                    "",
-                ]
-            md += [f"### {task}", "", "| agent | " + " | ".join(levels) + " |",
-                   "|---" * (len(levels) + 1) + "|", *lines, ""]
+                pa, pb = mine.mean(axis=0) > 0.5, theirs.mean(axis=0) > 0.5
+                out.append({"task": task, "kind": kind, "controller": name, "turbulence": lv,
+                            "difference": d, "low": lo, "high": hi,
+                            "verdict": "better" if lo > 0 else "worse" if hi < 0 else "tie",
+                            "won": int((pa & ~pb).sum()), "lost": int((pb & ~pa).sum())})
+    return out
+
+
+def _points(v: float) -> str:
+    """Percentage points, signed, a value that rounds to zero as 0 (not -0 or +0)."""
+    return "0" if round(v) == 0 else f"{round(v):+d}"
+
+
+def head_to_head(rows: list[dict[str, Any]], tasks: tuple[str, ...],
+                 levels: tuple[str, ...]) -> list[str]:
+    """The markdown of :func:`head_to_head_pairs`, one table per task; [] where there is
+    no pair (rows without per-case successes, or no agent or no LQR + EKF)."""
+    pairs = head_to_head_pairs(rows, tasks, levels)
+    if not pairs:
+        return []
+    md = [
+        "## Head to head: the trained agents against the LQR + EKF",
+        "",
+        "The same cases flown by both: the agent's success (the IQM over its seeds) less "
+        "the LQR + EKF's, in percentage points, with a 95 % paired bootstrap interval (the "
+        "same resampled cases for both, each side's seeds resampled too; 2000 resamples): "
+        "*better* or *worse* where the interval excludes 0, else *tie*; in brackets the "
+        "cases won / lost (a success for most of the agent's seeds and a miss for the "
+        "LQR + EKF, and the reverse).",
+        "",
+    ]
+    for task in tasks:
+        mine = [p for p in pairs if p["task"] == task]
+        if not mine:
+            continue
+        md += [f"### {task}", "", "| agent | " + " | ".join(levels) + " |",
+               "|---" * (len(levels) + 1) + "|"]
+        for kind in HEAD_TO_HEAD_KINDS:
+            cells = {p["turbulence"]: p for p in mine if p["kind"] == kind}
+            if not cells:
+                continue
+            name = next(iter(cells.values()))["controller"]
+            md.append(f"| {name} | " + " | ".join(
+                f"{_points(c['difference'])} [{_points(c['low'])}, {_points(c['high'])}] "
+                f"{c['verdict']} "
+                f"({c['won']} / {c['lost']})" if (c := cells.get(lv)) else "-"
+                for lv in levels) + " |")
+        md.append("")
     return md
+
+
+def plot_head_to_head(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],
+                      levels: tuple[str, ...]) -> bool:
+    """``head_to_head.png``: :func:`head_to_head_pairs` against the level, one panel per
+    task, the zero line the LQR + EKF. False, and no figure, where there is no pair."""
+    pairs = head_to_head_pairs(rows, tasks, levels)
+    if not pairs:
+        return False
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.8), squeeze=False,
+                             sharey=True)
+    for ax, task in zip(axes[0], tasks, strict=True):
+        ax.axhline(0.0, color="k", lw=1, label="LQR + EKF")
+        for k, kind in enumerate(HEAD_TO_HEAD_KINDS):
+            sel = [p for p in pairs if p["task"] == task and p["kind"] == kind]
+            if not sel:
+                continue
+            x = np.array([levels.index(p["turbulence"]) for p in sel]) + 0.12 * (k - 0.5)
+            ax.errorbar(x, [p["difference"] for p in sel],
+                        yerr=[[p["difference"] - p["low"] for p in sel],
+                              [p["high"] - p["difference"] for p in sel]],
+                        marker="D", ls="none", capsize=3, label=sel[0]["controller"])
+        ax.set_xticks(range(len(levels)), levels)
+        ax.set_title(task)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel("success less the LQR + EKF's (points)")
+    fig.suptitle("Trained agents against the LQR + EKF on the same cases "
+                 "(95 % paired bootstrap intervals)")
+    fig.tight_layout()
+    fig.savefig(out / "head_to_head.png", dpi=110)
+    plt.close(fig)
+    return True
 
 
 def plot_success(out: Path, rows: list[dict[str, Any]], tasks: tuple[str, ...],

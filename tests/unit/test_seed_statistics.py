@@ -10,7 +10,14 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from alsr_gym.evaluation import head_to_head, iqm, paired_difference, seed_interval, wilson
+from alsr_gym.evaluation import (
+    head_to_head,
+    iqm,
+    paired_difference,
+    plot_head_to_head,
+    seed_interval,
+    wilson,
+)
 
 
 def test_iqm_is_the_25_percent_trimmed_mean() -> None:
@@ -109,7 +116,7 @@ def test_seed_spread_widens_the_paired_interval() -> None:
     assert d == pytest.approx(0.0, abs=1e-12) and lo_d < -0.1 and hi_d > 0.1
 
 
-def test_head_to_head_tables_pair_the_agents_with_the_lqr_ekf() -> None:
+def test_head_to_head_tables_pair_the_agents_with_the_lqr_ekf(tmp_path: Path) -> None:
     def row(kind: str, name: str, level: str, cases: str) -> dict[str, object]:
         return {"task": "Landing", "kind": kind, "controller": name, "turbulence": level,
                 "case_success": cases}
@@ -122,7 +129,12 @@ def test_head_to_head_tables_pair_the_agents_with_the_lqr_ekf() -> None:
     md = "\n".join(head_to_head(rows, ("Landing",), ("light", "moderate")))
     assert "## Head to head" in md and "### Landing" in md
     assert "| PPO | +10 [+5, +16] better (10 / 0) | - |" in md
-    assert "| residual PPO | +0 [+0, +0] tie (0 / 0) | - |" in md
-    # no per-case successes (a table written before they were): no section
-    assert head_to_head([{**r, "case_success": ""} for r in rows], ("Landing",),
-                        ("light",)) == []
+    assert "| residual PPO | 0 [0, 0] tie (0 / 0) | - |" in md
+    # no per-case successes (a table written before they were): no section, no figure
+    bare = [{**r, "case_success": ""} for r in rows]
+    assert head_to_head(bare, ("Landing",), ("light",)) == []
+    assert not plot_head_to_head(tmp_path, bare, ("Landing",), ("light",))
+    assert not (tmp_path / "head_to_head.png").exists()
+    pytest.importorskip("matplotlib")
+    assert plot_head_to_head(tmp_path, rows, ("Landing",), ("light", "moderate"))
+    assert (tmp_path / "head_to_head.png").stat().st_size > 0
