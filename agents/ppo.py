@@ -3,12 +3,13 @@ model, evaluation on the fixed sets during training, checkpoints, resume and Ten
 
 Output folder layout::
 
-    OUT/config.json         the PPOConfig, seed, versions
+    OUT/config.json         the PPOConfig, seed, versions (a resumed run: its earlier legs')
     OUT/model/              final (or interrupted) checkpoint: weights, optimizer state and
                             normalisation statistics, no pickle (see agents.checkpoint)
     OUT/best/               best checkpoint on the fixed evaluation cases so far
     OUT/checkpoints/step_N  periodic checkpoints
-    OUT/learning_curve.csv  timesteps, wall time, eval success, eval return
+    OUT/learning_curve.csv  timesteps, wall time (from each leg's start), eval success, eval
+                            return
     OUT/tb/                 TensorBoard logs
 """
 
@@ -409,6 +410,32 @@ def check_resumable(config: PPOConfig, saved: PPOConfig, where: Path) -> list[st
     return [f"{k} {then[k]!r} -> {now[k]!r}" for k in now if now[k] != then[k]]
 
 
+# what a run's config.json records of each leg (a resumed run lists its earlier ones)
+LEG_KEYS = ("resumed_from", "started", "commit", "python", "packages", "timesteps",
+            "wall_clock_s", "env_steps_per_s", "interrupted")
+
+
+def earlier_legs(out: Path, resume: Path, resumed_at: int) -> list[dict[str, Any]]:
+    """The record of the legs before one resumed from ``resume`` at ``resumed_at`` steps:
+    the legs the run's ``config.json`` lists, then that record itself, ending at the
+    checkpoint resumed from (its later steps are discarded). The record is the one in
+    ``out`` (resuming into the same folder), else in the run folder ``resume`` is or
+    holds the checkpoint of; [] where there is none. Training reproduces leg by leg,
+    each from its checkpoint on its own commit and versions."""
+    for path in (out, resume, resume.parent, resume.parent.parent):
+        try:
+            prev = json.loads((path / "config.json").read_text())
+        except (OSError, ValueError):
+            continue
+        if not isinstance(prev, dict) or "seed" not in prev:
+            continue
+        leg = {k: prev[k] for k in LEG_KEYS if k in prev}
+        leg["to"] = resumed_at
+        legs = prev.get("legs")
+        return [*(legs if isinstance(legs, list) else []), leg]
+    return []
+
+
 def _next_multiple(n: int, every: int) -> int:
     return (n // every + 1) * every
 
@@ -456,6 +483,9 @@ def train(
             + (f" (changed: {'; '.join(changed)})" if changed else ""),
             flush=True,
         )
+    # read before this leg's record replaces the run's
+    legs = (earlier_legs(run_dir, resume_path, ck.num_timesteps)
+            if ck is not None and resume_path is not None else [])
     prepare_out(run_dir, resume_path, overwrite)
     torch.set_num_threads(1)
     total = config.total_timesteps if timesteps is None else timesteps
@@ -496,6 +526,8 @@ def train(
         "python": platform.python_version(),
         "packages": package_versions(),
     }
+    if legs:
+        meta["legs"] = legs
     checkpoint.write_json_atomic(run_dir / "config.json", meta)
     curve_path = run_dir / "learning_curve.csv"
     new_curve = not curve_path.exists() or ck is None

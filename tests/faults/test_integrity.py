@@ -49,6 +49,29 @@ def test_resume_keeps_the_best_score(fx: P.Fixtures) -> None:
     assert len(rows) >= 4  # the resumed leg's evaluations were appended
 
 
+def test_a_resumed_run_keeps_the_record_of_its_earlier_legs(fx: P.Fixtures) -> None:
+    """Each resume appends the leg before it (its start, commit, versions, steps and wall
+    clock, ending at the checkpoint resumed from) to ``legs``; before, a resume replaced
+    the run's record and the first leg's commit and versions were lost."""
+    run = fx.copy_run("legs")
+    first = json.loads((run / "config.json").read_text())
+    _train(run, resume=run, timesteps=128)
+    second = json.loads((run / "config.json").read_text())
+    (leg,) = second["legs"]
+    assert leg["to"] == first["timesteps"]  # resumed from the run's newest checkpoint
+    assert {k: leg[k] for k in ("started", "commit", "packages", "timesteps",
+                                "wall_clock_s")} == {
+        k: first[k] for k in ("started", "commit", "packages", "timesteps", "wall_clock_s")}
+    assert second["resumed_from"] is not None
+    # resumed from an older periodic checkpoint: the leg ends there, not where it stopped
+    older = min((run / "checkpoints").iterdir(), key=lambda p: int(p.name.split("_")[1]))
+    _train(run, resume=older, timesteps=128)
+    third = json.loads((run / "config.json").read_text())
+    assert [lg["started"] for lg in third["legs"]] == [first["started"], second["started"]]
+    assert third["legs"][1]["to"] == int(older.name.split("_")[1])
+    assert "legs" not in first  # a run from scratch has none
+
+
 def test_overwrite_replaces_a_run(fx: P.Fixtures) -> None:
     run = fx.copy_run("overwritten")
     old = (run / "learning_curve.csv").read_text()
