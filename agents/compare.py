@@ -418,7 +418,10 @@ def merge(out: Path, parts: list[Path], cases: int, checkpoints: Path) -> None:
     tasks = tuple(t for t in TASKS if any(r["task"] == t for r in rows))
     levels = tuple(lv for lv in EVALUATION_LEVELS if any(r["turbulence"] == lv for r in rows))
     kinds = tuple(k for k in CONTROLLERS if any(r["kind"] == k for r in rows))
-    write_tables(out, rows, tasks, levels, kinds, cases)
+    # the cases the parts flew (a seeded row's n counts every seed's episodes)
+    flown = {int(r["n"]) // (int(r["seeds"]) if r.get("seeds") not in (None, "") else 1)
+             for r in rows}
+    write_tables(out, rows, tasks, levels, kinds, flown.pop() if len(flown) == 1 else cases)
     plots(out, rows, tasks, levels, kinds, checkpoints, histories=False, split=None)
 
 

@@ -98,6 +98,11 @@ def test_a_steady_wind_is_flown_and_said(tmp_path: Path) -> None:
     # the headwind moves where the open loop's glide meets the ground
     assert float(head["distance_from_mark"]) != float(calm["distance_from_mark"])
     assert "steady wind (-8, 0, 0) m/s" in (tmp_path / "head" / "comparison.md").read_text()
+    # merged, the wind (and each case's outcome) stay text: "-8 0 0" is not a number
+    assert compare.main(["--merge", str(tmp_path / "head"), "--out", str(tmp_path / "m")]) == 0
+    merged = (tmp_path / "m" / "comparison.md").read_text()
+    assert (tmp_path / "head" / "comparison.md").read_text().startswith(merged.rstrip())
+    assert "steady wind (-8, 0, 0) m/s" in merged  # (the run's own footer is not merged)
     for bad in (["nan", "0", "0"], ["100", "0", "0"]):
         with pytest.raises(SystemExit):
             compare.main([*args, "--out", str(tmp_path / "bad"), "--wind", *bad])
