@@ -109,19 +109,21 @@ def curve_tail(folder: Path) -> list[tuple[int, float]]:
         return []
 
 
-def steps_recorded(folder: Path) -> int:
-    """The steps a run folder's learning curve has reached, 0 without one: a running job's
-    progress where the driver can read its folder (on a cluster without a shared folder
-    the running jobs count as not started, and the estimate waits for them to finish)."""
-    tail = curve_tail(folder)
+def steps_recorded(folder: Path, tail: list[tuple[int, float]] | None = None) -> int:
+    """The steps a run folder's learning curve has reached (``tail``: its
+    :func:`curve_tail`, read here if not given), 0 without one: a running job's progress
+    where the driver can read its folder (on a cluster without a shared folder the
+    running jobs count as not started, and the estimate waits for them to finish)."""
+    tail = curve_tail(folder) if tail is None else tail
     return tail[-1][0] if tail else 0
 
 
-def rate_of(folder: Path) -> float | None:
+def rate_of(folder: Path, tail: list[tuple[int, float]] | None = None) -> float | None:
     """A running job's training rate in steps per second (its evaluations included), from
-    its learning curve's newest two rows (one alone: from the job's start); None without
-    a row. The job's own pace, whatever else shares the machine."""
-    tail = curve_tail(folder)
+    its learning curve's newest two rows (``tail``, as for :func:`steps_recorded`; one
+    row alone: from the job's start); None without a row. The job's own pace, whatever
+    else shares the machine."""
+    tail = curve_tail(folder) if tail is None else tail
     if not tail:
         return None
     (s0, t0), (s1, t1) = [(0, 0.0), *tail][-2:]
@@ -224,13 +226,15 @@ def sweep(jobs: list[Job], out: Path, workers: int | None, address: str | None) 
             else:
                 head = f"sweep: {len(outcomes)}/{len(todo)} done"
             queued = {j.name for j in pending.values()}  # running or waiting for a worker
-            reached = {n: steps_recorded(out / n) if n in queued else start[n] for n in work}
+            tails = {n: curve_tail(out / n) for n in queued}  # one read per job
+            reached = {n: steps_recorded(out / n, tails[n]) if n in queued else start[n]
+                       for n in work}
             # running: the queued jobs whose curves have moved (Ray does not say which of
             # them hold a worker; one that has just started counts as waiting)
             running = {j.name for j in todo if j.name in queued
                        and reached[j.name] > start[j.name]}
             for name in running:
-                rate = rate_of(out / name)
+                rate = rate_of(out / name, tails[name])
                 if rate is not None:
                     rates[name] = rate
             elapsed = time.perf_counter() - t0
