@@ -363,12 +363,18 @@ def timed(fn: Callable[[], Any]) -> tuple[Any, float]:
 
 
 # ------------------------------------------------------------------ across seeds
+def _iqm_rows(m: np.ndarray) -> np.ndarray:
+    """The interquartile mean along the last axis (see :func:`iqm`)."""
+    s = np.sort(m, axis=-1)
+    n = s.shape[-1]
+    k = int(math.floor(0.25 * n))
+    return s[..., k : n - k].mean(axis=-1)
+
+
 def iqm(values: np.ndarray) -> float:
     """Interquartile mean: the mean of the middle half (25 % trimmed from each end, as
     rliable's; with fewer than four values nothing is trimmed and it is the mean)."""
-    v = np.sort(np.asarray(values, dtype=float).ravel())
-    k = int(math.floor(0.25 * v.size))
-    return float(v[k : v.size - k].mean())
+    return float(_iqm_rows(np.asarray(values, dtype=float).ravel()))
 
 
 def seed_interval(
@@ -387,9 +393,7 @@ def seed_interval(
     pick_s = rng.integers(0, n_s, size=(n_boot, n_s))
     pick_e = rng.integers(0, n_e, size=(n_boot, n_s, n_e))
     boot = a[pick_s[:, :, None], pick_e].mean(axis=2)  # (n_boot, n_s) per-seed means
-    k = int(math.floor(0.25 * n_s))
-    boot.sort(axis=1)
-    stat = boot[:, k : n_s - k].mean(axis=1)
+    stat = _iqm_rows(boot)
     lo, hi = np.quantile(stat, [(1 - level) / 2, (1 + level) / 2])
     return point, float(lo), float(hi)
 
@@ -415,9 +419,7 @@ def paired_difference(
         n_s = m.shape[0]
         means = m[:, pick_e].mean(axis=2).T  # (n_boot, seeds): per-seed means
         picked = np.take_along_axis(means, rng.integers(0, n_s, size=(n_boot, n_s)), axis=1)
-        picked.sort(axis=1)
-        k = int(math.floor(0.25 * n_s))
-        return picked[:, k : n_s - k].mean(axis=1)
+        return _iqm_rows(picked)
 
     stat = boot_iqm(A) - boot_iqm(B)
     lo, hi = np.quantile(stat, [(1 - level) / 2, (1 + level) / 2])
