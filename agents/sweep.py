@@ -109,25 +109,32 @@ def curve_tail(folder: Path) -> list[tuple[int, float]]:
         return []
 
 
-def steps_recorded(folder: Path, tail: list[tuple[int, float]] | None = None) -> int:
-    """The steps a run folder's learning curve has reached (``tail``: its
-    :func:`curve_tail`, read here if not given), 0 without one: a running job's progress
-    where the driver can read its folder (on a cluster without a shared folder the
-    running jobs count as not started, and the estimate waits for them to finish)."""
-    tail = curve_tail(folder) if tail is None else tail
+def tail_steps(tail: list[tuple[int, float]]) -> int:
+    """The steps a :func:`curve_tail` has reached, 0 without a row."""
     return tail[-1][0] if tail else 0
 
 
-def rate_of(folder: Path, tail: list[tuple[int, float]] | None = None) -> float | None:
-    """A running job's training rate in steps per second (its evaluations included), from
-    its learning curve's newest two rows (``tail``, as for :func:`steps_recorded`; one
-    row alone: from the job's start); None without a row. The job's own pace, whatever
-    else shares the machine."""
-    tail = curve_tail(folder) if tail is None else tail
+def tail_rate(tail: list[tuple[int, float]]) -> float | None:
+    """The training rate in steps per second (evaluations included) between a
+    :func:`curve_tail`'s two rows (one row alone: from the job's start); None without a
+    row."""
     if not tail:
         return None
     (s0, t0), (s1, t1) = [(0, 0.0), *tail][-2:]
     return (s1 - s0) / (t1 - t0) if t1 > t0 and s1 > s0 else None
+
+
+def steps_recorded(folder: Path) -> int:
+    """The steps a run folder's learning curve has reached, 0 without one: a running job's
+    progress where the driver can read its folder (on a cluster without a shared folder
+    the running jobs count as not started, and the estimate waits for them to finish)."""
+    return tail_steps(curve_tail(folder))
+
+
+def rate_of(folder: Path) -> float | None:
+    """A running job's training rate in steps per second, from its learning curve's newest
+    two rows (:func:`tail_rate`): the job's own pace, whatever else shares the machine."""
+    return tail_rate(curve_tail(folder))
 
 
 def schedule_left(running: list[float], pending: list[float], workers: int) -> float:
@@ -227,14 +234,13 @@ def sweep(jobs: list[Job], out: Path, workers: int | None, address: str | None) 
                 head = f"sweep: {len(outcomes)}/{len(todo)} done"
             queued = {j.name for j in pending.values()}  # running or waiting for a worker
             tails = {n: curve_tail(out / n) for n in queued}  # one read per job
-            reached = {n: steps_recorded(out / n, tails[n]) if n in queued else start[n]
-                       for n in work}
+            reached = {n: tail_steps(tails[n]) if n in queued else start[n] for n in work}
             # running: the queued jobs whose curves have moved (Ray does not say which of
             # them hold a worker; one that has just started counts as waiting)
             running = {j.name for j in todo if j.name in queued
                        and reached[j.name] > start[j.name]}
             for name in running:
-                rate = rate_of(out / name, tails[name])
+                rate = tail_rate(tails[name])
                 if rate is not None:
                     rates[name] = rate
             elapsed = time.perf_counter() - t0
