@@ -131,19 +131,6 @@ class LandingGuidance:
     # from the flare on. (stretch_angle 0: the straight line from the start to the mark.)
     stretch_angle: float = 0.0  # rad
     stretch_floor: float = 80.0  # m
-    # the planned turn (plan_final > 0, with the stretch, replacing its leg): the approach
-    # is the shortest turn-straight-turn path (a Dubins path at plan_turn_rate) to a gate
-    # plan_final short of the mark on a final whose direction is chosen, step by step, so
-    # that the path, its arcs counted plan_arc_cost times (a turn sinks faster), is as long
-    # as the glide at plan_speed reaches; on the final (aligned with it, or below
-    # plan_floor) the homing and S-turns as without it
-    plan_final: float = 0.0  # m
-    plan_turn_rate: float = 0.15  # rad/s
-    plan_arc_cost: float = 1.3
-    plan_speed: float = 40.0  # m/s
-    plan_floor: float = 100.0  # m
-    plan_lead: float = 2.0  # s
-    plan_hold: float = 200.0  # m of path mismatch a change of final by 1 rad costs
     stretch_speed: float = 0.0  # m/s: the glide whose reach ends the stretch (0: approach)
     speed_max: float = 78.0  # m/s: the engine-out plan's fastest glide (short of the mark)
     final_height: float = 30.0  # m: wings level and the heading held below it (ForcedLanding)
@@ -184,9 +171,7 @@ class LandingGuidance:
                 or self.flare_rate < 0 or self.stretch_angle < 0 or self.turn_rate <= 0
                 or not 0 <= self.weave_angle < math.pi / 2 or self.wind_plan < 0
                 or self.put_down_height < 0 or self.put_down_pitch < 0
-                or self.put_down_tailwind < 0 or self.plan_final < 0
-                or self.plan_turn_rate <= 0 or self.plan_arc_cost <= 0
-                or self.plan_speed <= 0):
+                or self.put_down_tailwind < 0):
             raise ValueError("LandingGuidance: flare_tau_min and approach_speed must be > 0; "
                              "flare_height, flare_time, flare_ramp, speed_rate, flare_rate, "
                              "stretch_angle, wind_plan and the put_down constants but its "
@@ -272,43 +257,6 @@ def ground_glide_ratios(speed: np.ndarray, ratio: np.ndarray, wind: np.ndarray,
     tail, cross = wind_components(wind, track)
     along = np.sqrt(np.maximum(v_h**2 - cross[:, None]**2, (0.1 * v_h) ** 2)) + tail[:, None]
     return np.maximum(along, 0.0) / sink
-
-
-def dubins_csc(psi0: np.ndarray, gate: np.ndarray, psi1: np.ndarray, radius: np.ndarray
-               ) -> tuple[np.ndarray, ...]:
-    """The shortest turn-straight-turn (Dubins CSC) paths from the origin at heading
-    ``psi0`` (n,) to the poses ``gate`` (n, k, 2) at headings ``psi1`` (n, k), turning at
-    ``radius`` (n,): (length, first turn's angle, its direction +1 / -1 (the heading
-    increasing / decreasing), the straight's length, the second turn's angle, its
-    direction), each (n, k). Headings are measured
-    from the first axis towards the second; a pose the four paths cannot reach (the two
-    circles' inner tangents undefined) is infinitely far on those."""
-    r = radius[:, None]
-    p0 = psi0[:, None]
-    best = (np.full(psi1.shape, np.inf),) + tuple(np.zeros(psi1.shape) for _ in range(5))
-    two_pi = 2 * math.pi
-    for s0, s1 in ((1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0)):
-        # the turn centres: to the side the heading turns towards
-        c0 = np.stack((-s0 * r * np.sin(p0), s0 * r * np.cos(p0)), axis=-1)
-        c1 = gate + np.stack((-s1 * r * np.sin(psi1), s1 * r * np.cos(psi1)), axis=-1)
-        v = c1 - c0
-        d = np.hypot(v[..., 0], v[..., 1])
-        theta = np.arctan2(v[..., 1], v[..., 0])
-        if s0 == s1:
-            straight, track = d, theta
-        else:
-            # inner tangent: the straight is shorter than the centres' distance
-            with np.errstate(invalid="ignore"):
-                straight = np.sqrt(d**2 - 4 * r**2)
-            track = theta + s0 * np.arctan2(2 * r, np.where(np.isfinite(straight),
-                                                            straight, 1.0))
-        a0 = np.mod(s0 * (track - p0), two_pi)
-        a1 = np.mod(s1 * (psi1 - track), two_pi)
-        length = np.where(np.isfinite(straight), r * (a0 + a1) + straight, np.inf)
-        better = length < best[0]
-        best = tuple(np.where(better, new, old) for new, old in
-                     zip((length, a0, s0, straight, a1, s1), best, strict=True))
-    return best
 
 
 def _rows_interp(x: np.ndarray, xp: np.ndarray, fp: np.ndarray) -> np.ndarray:
@@ -901,8 +849,6 @@ class LQRController:
         self._stretching = np.zeros(n, dtype=np.bool_)  # on the path-stretching leg
         self._weave_side = np.ones(n)  # the side the S-turn swings to next
         self._holding = np.zeros(n, dtype=np.bool_)  # wings level, the heading held
-        self._final_dir = np.zeros(n)  # the planned final's direction off the start bearing
-        self._on_final = np.zeros(n, dtype=np.bool_)  # the planned turn flown
         self._true_state: np.ndarray | None = None
         if self.estimator is not None:
             self.estimator.resize(n)
@@ -1084,47 +1030,6 @@ class LQRController:
         h_ref = np.where(fl, self._flare_h + (h - h_agl), h_path)
         return v_ref, h_ref, psi_ref, y_path, omega
 
-    def _planned_turn(self, x: np.ndarray, dist: np.ndarray, bearing: np.ndarray,
-                      h: np.ndarray, h_energy: np.ndarray, v: np.ndarray
-                      ) -> tuple[np.ndarray, np.ndarray]:
-        """The planned turn (``LandingGuidance.plan_final``): each row's path length to
-        the mark (its Dubins path to the gate, arcs counted ``plan_arc_cost`` times, plus
-        the final) and the heading change its first turn still asks for (signed, at most
-        1 rad). Chooses the final's direction and ends the plan (``_on_final``)."""
-        g = self.guidance
-        # the candidate finals: 0 to 180 deg off the start's bearing to the mark, to the
-        # side the aircraft started on
-        dirs = self._plan_side[:, None] * np.linspace(0.0, math.pi, 49)[None, :]
-        mark = np.stack((dist * np.cos(bearing), dist * np.sin(bearing)), axis=-1)
-        gate = mark[:, None, :] - g.plan_final * np.stack((np.cos(dirs), np.sin(dirs)), -1)
-        radius = v / g.plan_turn_rate
-        length, a0, s0, straight, a1, s1 = dubins_csc(x[:, S.PSI], gate, dirs, radius)
-        # no loops: turns of more than 270 deg in all mean the gate was passed
-        length = np.where(a0 + a1 > 1.5 * math.pi, np.inf, length)
-        arcs = radius[:, None] * (a0 + a1)
-        path = length + (g.plan_arc_cost - 1.0) * arcs + g.plan_final
-        # the path the glide at plan_speed reaches; a change of final costs plan_hold m/rad
-        reach = (float(np.interp(g.plan_speed, self._glide_speed, self._glide_ratio))
-                 * np.maximum(h_energy - g.flare_height, 1.0) + g.aim_short)
-        cost = (np.abs(path - reach[:, None])
-                + g.plan_hold * np.abs(dirs - self._final_dir[:, None]))
-        k = np.argmin(cost, axis=1)
-        rows = np.arange(self._n)
-        self._final_dir = dirs[rows, k]
-        first, second = a0[rows, k], a1[rows, k]
-        # the second turn begins plan_lead s before the straight ends (the roll takes
-        # time), the first is flown while more than 3 deg of it remain
-        late = (first < 3 * _DEG) & (straight[rows, k] < g.plan_lead * v)
-        turn = np.where(late, s1[rows, k] * np.minimum(second, 1.0),
-                        np.where(first < 3 * _DEG, 0.0, s0[rows, k] * np.minimum(first, 1.0)))
-        # on the final: the path to the gate nearly straight, or low
-        # (within 50 m of the gate along the final, or past it, and heading along it)
-        ahead = (mark[:, 0] * np.cos(self._final_dir) + mark[:, 1] * np.sin(self._final_dir))
-        aligned = ((ahead < g.plan_final + 50.0)
-                   & (np.abs(_wrap(x[:, S.PSI] - self._final_dir)) < 45 * _DEG))
-        self._on_final |= aligned | (h < g.plan_floor) | ~np.isfinite(path[rows, k])
-        return np.where(np.isfinite(path[rows, k]), path[rows, k], dist), turn
-
     def _glide_plan(
         self, x: np.ndarray, to_go: np.ndarray, h: np.ndarray, feat: np.ndarray,
         sink: np.ndarray,
@@ -1150,8 +1055,6 @@ class LQRController:
             self._stretching[new] = True
             self._weave_side[new] = -self._plan_side[new]
             self._holding[new] = False
-            self._final_dir[new] = 0.0
-            self._on_final[new] = False
             self._started_plan[new] = True
         lo, hi = self._glide_ratio[0], self._glide_ratio[-1]
         in_wind = g.wind_plan > 0 and (self._ekf_wind or self.wind_tau > 0)
@@ -1171,14 +1074,9 @@ class LQRController:
                 table = np.maximum.accumulate(ground_glide_ratios(
                     self._glide_speed, self._glide_ratio, wind, bearing), axis=1)
                 lo, hi = table[:, 0], table[:, -1]
-            speeds = self._glide_speed
-            planned = np.zeros(self._n, dtype=np.bool_)
-            if g.plan_final > 0:
-                path, turn = self._planned_turn(x, dist, bearing, h, h_energy, v)
-                planned = ~self._on_final
-                dist = np.where(planned, path, dist)
             ratio = np.clip((dist - g.aim_short) / np.maximum(h_energy - g.flare_height, 1.0),
                             lo, hi)
+            speeds = self._glide_speed
 
             def ratio_at(speed: float) -> np.ndarray | float:
                 if not in_wind:
@@ -1208,7 +1106,7 @@ class LQRController:
             h_turn = h_energy - g.flare_height - 0.5 * sink * back / g.turn_rate
             after = (dist - g.aim_short) / np.maximum(h_turn, 1.0)
             again = (ratio <= reach - 0.2) & (back < 10 * _DEG)
-            stretch = (h > g.stretch_floor) & (after <= reach) & (self._stretching | again) & ~planned
+            stretch = (h > g.stretch_floor) & (after <= reach) & (self._stretching | again)
             self._stretching = stretch
             # the stretching leg is stretch_angle off the bearing to the mark
             want = bearing + np.where(stretch, self._plan_side * g.stretch_angle, 0.0)
@@ -1219,7 +1117,7 @@ class LQRController:
                 r_floor = ratio_at(g.approach_speed)
                 high = ((dist - g.aim_short) / np.maximum(h_energy - g.flare_height, 1.0)
                         < r_floor - g.weave_margin)
-                weave = ~stretch & high & (h > g.weave_floor) & ~planned
+                weave = ~stretch & high & (h > g.weave_floor)
                 swing = heading_for(bearing + self._weave_side * g.weave_angle)
                 flip = weave & (np.abs(_wrap(swing - x[:, S.PSI])) < 3 * _DEG)
                 self._weave_side = np.where(flip, -self._weave_side, self._weave_side)
@@ -1229,8 +1127,6 @@ class LQRController:
             # heading error, at most the bank of a turn at turn_rate, moving 10 deg/s at
             # most; wings level in the flare, its heading held from its start
             psi = x[:, S.PSI]
-            if g.plan_final > 0:
-                want = np.where(planned, psi + turn, want)
             err = _wrap(want - psi)
             most = np.arctan(v * g.turn_rate / 9.81)
             # wings level from final_height down (no turn near the ground)
