@@ -55,7 +55,8 @@ def main() -> None:
         text = f"{lev} {100 * s_.mean():.1f} %"
         if base is not None:
             b = np.array(base[lev])
-            text += f" (won {int(((s_ == 1) & (b == 0)).sum())}, lost {int(((s_ == 0) & (b == 1)).sum())})"
+            won, lost = int(((s_ == 1) & (b == 0)).sum()), int(((s_ == 0) & (b == 1)).sum())
+            text += f" (won {won}, lost {lost})"
         line.append(text)
     print(" ".join(line), f"{time.time() - t0:.0f} s", flush=True)
 
