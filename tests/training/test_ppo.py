@@ -252,3 +252,44 @@ def test_policy_action_runs_a_plain_actor_by_its_layers_and_others_through_sb3()
     torch.manual_seed(0)
     noisy = policy_action(pol.model, obs, deterministic=False)
     assert noisy.shape == want.shape and not np.array_equal(noisy, policy_action(pol.model, obs))
+
+
+def test_residual_sizes_records_the_actions_the_policy_flies() -> None:
+    """``agents.residual_sizes`` measures the residual it flies: the recorder's episodes
+    are the policy's own (the same returns, step counts and outcomes), base plus
+    correction is the action the policy takes on the same observations, and an
+    untrained network of the configuration has fresh weights and the config's initial
+    log std."""
+    from agents import residual_sizes
+    from alsr_gym.evaluation import evaluate_batch as evaluate_rows
+
+    pol = PPOPolicy.load(CHECKPOINTS / "v1/residual_stabilize_s0")
+    own = evaluate_rows(pol, "Stabilize", ["moderate"], 2, split="validation", set_version="v1")
+    rec = residual_sizes._Recorder(pol)
+    seen = evaluate_rows(rec, "Stabilize", ["moderate"], 2, split="validation",
+                         set_version="v1")
+    assert [(r["return"], r["steps"], r["success"]) for r in seen] == [
+        (r["return"], r["steps"], r["success"]) for r in own]
+    steps = sum(r["steps"] for r in own)
+    assert len(np.concatenate(rec.base)) == steps == len(np.concatenate(rec.correction))
+
+    obs = np.random.default_rng(1).normal(size=(5, pol.mean.shape[0])).astype(np.float32)
+    start = np.ones(5, dtype=bool)
+    pol.reset()
+    want, _ = pol.predict(obs, None, start)
+    rec = residual_sizes._Recorder(pol)
+    pol.reset()
+    got, _ = rec.predict(obs, None, start)
+    np.testing.assert_array_equal(got, want)
+    np.testing.assert_allclose(np.clip(rec.base[0] + rec.correction[0], -1, 1), want,
+                               atol=1e-6)
+
+    fresh = residual_sizes.untrained_like(pol, seed=0)
+    config = json.loads((CHECKPOINTS / "v1/residual_stabilize_s0/config.json").read_text())
+    np.testing.assert_allclose(fresh.model.log_std.detach().numpy(),
+                               config["config"]["log_std_init"])
+    trained = [p.detach().numpy() for p in pol.model.parameters()]
+    new = [p.detach().numpy() for p in fresh.model.parameters()]
+    assert len(trained) == len(new)
+    assert not any(np.array_equal(a, b) for a, b in zip(trained, new, strict=True))
+    assert fresh.base is pol.base and fresh.model is not pol.model

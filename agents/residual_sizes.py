@@ -1,0 +1,162 @@
+"""How far the residual agents moved from their base: the size of their corrections.
+
+    python -m agents.residual_sizes --out results/residual
+
+Flies each shipped residual agent (``checkpoints/v1/residual_<task>_s<seed>``) and an
+untrained network of its configuration (the same architecture and initial log std, fresh
+weights) over ``--cases`` cases of the v1 validation split per task at ``--level``
+turbulence, deterministic, and records at every step the base controller's action and the
+scaled correction added to it (:func:`correction_sizes`). Writes
+``residual_sizes.md`` and ``residual_sizes.json``: per task, the median and 95th
+percentile of |correction| and of |base action| over the steps (in the action's [-1, 1]
+units, the mean over the seven controls), the ratio of their sums, the success, and the
+policy's log std against the untrained network's. The test split is never flown.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from alsr_gym.evaluation import evaluate_batch
+
+from .ppo import PPOPolicy
+
+TASKS = ("Stabilize", "Recovery", "Landing", "ForcedLanding")
+
+
+class _Recorder:
+    """A residual :class:`PPOPolicy` that keeps each step's base action and correction;
+    it acts exactly as the policy does."""
+
+    batched = True
+
+    def __init__(self, policy: PPOPolicy) -> None:
+        if policy.base is None or policy.residual_scale is None:
+            raise ValueError("correction_sizes: not a residual policy")
+        self.policy = policy
+        self.base: list[np.ndarray] = []
+        self.correction: list[np.ndarray] = []
+
+    def reset(self) -> None:
+        self.policy.reset()
+
+    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
+                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+        p = self.policy
+        assert p.base is not None and p.residual_scale is not None
+        a = p.network_action(obs, episode_start, deterministic)
+        base, _ = p.base.predict(obs, None, episode_start)
+        correction = p.residual_scale * a  # as PPOPolicy.predict forms it (float32)
+        self.base.append(np.asarray(base, dtype=float))
+        self.correction.append(np.asarray(correction, dtype=float))
+        return np.asarray(np.clip(base + correction, -1.0, 1.0), dtype=np.float32), state
+
+
+def correction_sizes(policy: PPOPolicy, task: str, level: str, n_cases: int,
+                     split: str = "validation") -> dict[str, Any]:
+    """Fly ``policy`` (residual) over ``n_cases`` cases of ``split`` (v1) at ``level``:
+    ``correction`` and ``base`` (each {"median", "p95"}: per control, of the absolute
+    values over every step), ``ratio`` (sum of |correction| over sum of |base|),
+    ``success`` and ``steps``."""
+    rec = _Recorder(policy)
+    res = evaluate_batch(rec, task, [level], n_cases, split=split, set_version="v1")
+    base, corr = np.concatenate(rec.base), np.concatenate(rec.correction)
+
+    def stats(v: np.ndarray) -> dict[str, list[float]]:
+        return {"median": np.median(np.abs(v), axis=0).round(4).tolist(),
+                "p95": np.percentile(np.abs(v), 95, axis=0).round(4).tolist()}
+
+    return {"correction": stats(corr), "base": stats(base),
+            "ratio": float(np.abs(corr).sum() / max(np.abs(base).sum(), 1e-12)),
+            "success": float(np.mean([bool(r["success"]) for r in res])),
+            "steps": int(len(base))}
+
+
+def untrained_like(policy: PPOPolicy, seed: int) -> PPOPolicy:
+    """A copy of ``policy`` whose network has fresh weights (torch seed ``seed``): its
+    architecture, initial log std, observation normalisation and base are kept."""
+    import copy
+
+    import torch
+
+    fresh = copy.copy(policy)
+    torch.manual_seed(seed)
+    fresh.model = type(policy.model)(**policy.model._get_constructor_parameters())
+    fresh.model.set_training_mode(False)
+    return fresh
+
+
+def _log_std(policy: PPOPolicy) -> float:
+    return float(policy.model.log_std.detach().numpy().mean())
+
+
+def _mean(v: list[float]) -> float:
+    return float(np.mean(v))
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--tasks", nargs="+", default=list(TASKS), choices=TASKS)
+    p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2, 3, 4])
+    p.add_argument("--level", default="moderate")
+    p.add_argument("--cases", type=int, default=20)
+    p.add_argument("--checkpoints", default="checkpoints/v1")
+    p.add_argument("--out", default="runs/residual_sizes")
+    a = p.parse_args(argv)
+    t0 = time.time()
+    rows: list[dict[str, Any]] = []
+    for task in a.tasks:
+        for seed in a.seeds:
+            policy = PPOPolicy.load(f"{a.checkpoints}/residual_{task.lower()}_s{seed}")
+            for kind, pol in (("trained", policy), ("untrained", untrained_like(policy, seed))):
+                r = correction_sizes(pol, task, a.level, a.cases)
+                rows.append({"task": task, "seed": seed, "network": kind,
+                             "log_std": _log_std(pol), **r})
+                print(f"{task} s{seed} {kind}: |correction| median "
+                      f"{_mean(r['correction']['median']):.4f}, success {r['success']:.2f} "
+                      f"({time.time() - t0:.0f} s)", flush=True)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "residual_sizes.json").write_text(json.dumps(
+        {"level": a.level, "cases": a.cases, "split": "v1 validation", "rows": rows}, indent=1))
+    lines = [
+        "# Residual PPO: how large its corrections are",
+        "",
+        f"{a.cases} v1 validation cases per task at {a.level} turbulence, deterministic; "
+        f"`python -m agents.residual_sizes --out {a.out}`; {time.time() - t0:.0f} s. "
+        "The correction: the scaled network action added to the base (LQR + EKF) action, "
+        "in the action's [-1, 1] units; each size the mean over the seven controls of the "
+        "per-control median (or 95th percentile) of the absolute value over every step, "
+        "then the mean over the seeds. The untrained network: the same configuration with fresh weights "
+        "(`untrained_like`).",
+        "",
+        "| task | network | seeds | correction, median / p95 | base action, median / p95 | "
+        "sum of the corrections' sizes over the base's | log std | success |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for task in a.tasks:
+        for kind in ("trained", "untrained"):
+            sel = [r for r in rows if r["task"] == task and r["network"] == kind]
+            med = np.mean([_mean(r["correction"]["median"]) for r in sel])
+            p95 = np.mean([_mean(r["correction"]["p95"]) for r in sel])
+            bmed = np.mean([_mean(r["base"]["median"]) for r in sel])
+            bp95 = np.mean([_mean(r["base"]["p95"]) for r in sel])
+            ratio = np.mean([r["ratio"] for r in sel])
+            ls = [r["log_std"] for r in sel]
+            succ = [r["success"] for r in sel]
+            lines.append(
+                f"| {task} | {kind} | {len(sel)} | {med:.4f} / {p95:.4f} | {bmed:.3f} / "
+                f"{bp95:.3f} | {ratio:.3f} | {min(ls):.2f} to {max(ls):.2f} | "
+                f"{min(succ):.2f} to {max(succ):.2f} |")
+    (out / "residual_sizes.md").write_text("\n".join(lines) + "\n")
+    print(f"wrote {out / 'residual_sizes.md'}")
+
+
+if __name__ == "__main__":
+    main()
