@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -109,6 +110,7 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--checkpoints", default="checkpoints/v1")
     p.add_argument("--out", default="runs/residual_sizes")
     a = p.parse_args(argv)
+    args = argv if argv is not None else sys.argv[1:]
     t0 = time.time()
     rows: list[dict[str, Any]] = []
     for task in a.tasks:
@@ -129,12 +131,13 @@ def main(argv: list[str] | None = None) -> None:
         "# Residual PPO: how large its corrections are",
         "",
         f"{a.cases} v1 validation cases per task at {a.level} turbulence, deterministic; "
-        f"`python -m agents.residual_sizes --out {a.out}`; {time.time() - t0:.0f} s. "
+        f"`python -m agents.residual_sizes {' '.join(args)}`; "
+        f"{time.time() - t0:.0f} s. "
         "The correction: the scaled network action added to the base (LQR + EKF) action, "
         "in the action's [-1, 1] units; each size the mean over the seven controls of the "
         "per-control median (or 95th percentile) of the absolute value over every step, "
-        "then the mean over the seeds. The untrained network: the same configuration with fresh weights "
-        "(`untrained_like`).",
+        "then the mean over the seeds. The untrained network: the same configuration with "
+        "fresh weights (`untrained_like`).",
         "",
         "| task | network | seeds | correction, median / p95 | base action, median / p95 | "
         "sum of the corrections' sizes over the base's | log std | success |",
