@@ -10,7 +10,11 @@ scaled correction added to it (:func:`correction_sizes`). Writes
 ``residual_sizes.md`` and ``residual_sizes.json``: per task, the median and 95th
 percentile of |correction| and of |base action| over the steps (in the action's [-1, 1]
 units, the mean over the seven controls), the ratio of their sums, the success, and the
-policy's log std against the untrained network's. The test split is never flown.
+policy's log std against the untrained network's. With ``--noise SD ...``, also whether
+corrections of such sizes change outcomes at all (:func:`outcome_flips`): the base flown
+with seeded Gaussian noise of each SD added to its actions (0.041 is the residual's
+exploration noise in training, 0.3 x exp(-2)), the cases won and lost against the base
+alone. The test split is never flown.
 """
 
 from __future__ import annotations
@@ -79,6 +83,51 @@ def correction_sizes(policy: PPOPolicy, task: str, level: str, n_cases: int,
             "steps": int(len(base))}
 
 
+class _Noisy:
+    """The residual's base with seeded Gaussian noise of ``sd`` added to its actions."""
+
+    batched = True
+
+    def __init__(self, task: str, sd: float, seed: int) -> None:
+        from .residual import lqr_base
+
+        self.base = lqr_base(task)
+        self.sd = float(sd)
+        self.rng = np.random.default_rng(seed)
+
+    def reset(self) -> None:
+        self.base.reset()
+
+    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
+                deterministic: bool = True) -> tuple[np.ndarray, Any]:
+        a, _ = self.base.predict(obs, None, episode_start)
+        a = np.asarray(a, dtype=float)
+        noisy = a + self.sd * self.rng.standard_normal(a.shape) if self.sd > 0 else a
+        return np.asarray(np.clip(noisy, -1.0, 1.0), dtype=np.float32), state
+
+
+def outcome_flips(task: str, level: str, n_cases: int, sds: list[float],
+                  seeds: tuple[int, ...] = (1, 2)) -> list[dict[str, Any]]:
+    """The base (LQR + EKF) over ``n_cases`` v1 validation cases at ``level``, alone and
+    with Gaussian noise of each SD in ``sds`` (one seeded draw per seed in ``seeds``)
+    added to its actions: each noisy run's success and the cases it won and lost against
+    the base alone."""
+    def fly(sd: float, seed: int) -> np.ndarray:
+        res = evaluate_batch(_Noisy(task, sd, seed), task, [level], n_cases,
+                             split="validation", set_version="v1")
+        return np.array([bool(r["success"]) for r in res])
+
+    base = fly(0.0, 0)
+    out = []
+    for sd in sds:
+        for seed in seeds:
+            s = fly(sd, seed)
+            out.append({"task": task, "sd": sd, "seed": seed, "base_success": float(base.mean()),
+                        "success": float(s.mean()), "won": int((s & ~base).sum()),
+                        "lost": int((~s & base).sum())})
+    return out
+
+
 def untrained_like(policy: PPOPolicy, seed: int) -> PPOPolicy:
     """A copy of ``policy`` whose network has fresh weights (torch seed ``seed``): its
     architecture, initial log std, observation normalisation and base are kept."""
@@ -108,6 +157,8 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--level", default="moderate")
     p.add_argument("--cases", type=int, default=20)
     p.add_argument("--checkpoints", default="checkpoints/v1")
+    p.add_argument("--noise", nargs="*", type=float, default=[],
+                   help="SDs of the noise added to the base (outcome_flips)")
     p.add_argument("--out", default="runs/residual_sizes")
     a = p.parse_args(argv)
     args = argv if argv is not None else sys.argv[1:]
@@ -123,10 +174,12 @@ def main(argv: list[str] | None = None) -> None:
                 print(f"{task} s{seed} {kind}: |correction| median "
                       f"{_mean(r['correction']['median']):.4f}, success {r['success']:.2f} "
                       f"({time.time() - t0:.0f} s)", flush=True)
+    flips = [f for task in a.tasks for f in outcome_flips(task, a.level, a.cases, a.noise)]
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "residual_sizes.json").write_text(json.dumps(
-        {"level": a.level, "cases": a.cases, "split": "v1 validation", "rows": rows}, indent=1))
+        {"level": a.level, "cases": a.cases, "split": "v1 validation", "rows": rows,
+         "noise": flips}, indent=1))
     lines = [
         "# Residual PPO: how large its corrections are",
         "",
@@ -157,6 +210,18 @@ def main(argv: list[str] | None = None) -> None:
                 f"| {task} | {kind} | {len(sel)} | {med:.4f} / {p95:.4f} | {bmed:.3f} / "
                 f"{bp95:.3f} | {ratio:.3f} | {min(ls):.2f} to {max(ls):.2f} | "
                 f"{min(succ):.2f} to {max(succ):.2f} |")
+    if flips:
+        lines += [
+            "",
+            "Do corrections of these sizes change outcomes? The base alone and with seeded "
+            "Gaussian noise of each SD added to its actions at every step (0.041: the "
+            "residual's exploration noise in training); cases won / lost against the base:",
+            "",
+            "| task | base success | noise SD | seed | success | won | lost |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        lines += [f"| {f['task']} | {f['base_success']:.2f} | {f['sd']:g} | {f['seed']} | "
+                  f"{f['success']:.2f} | {f['won']} | {f['lost']} |" for f in flips]
     (out / "residual_sizes.md").write_text("\n".join(lines) + "\n")
     print(f"wrote {out / 'residual_sizes.md'}")
 

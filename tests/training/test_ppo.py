@@ -293,3 +293,17 @@ def test_residual_sizes_records_the_actions_the_policy_flies() -> None:
     assert len(trained) == len(new)
     assert not any(np.array_equal(a, b) for a, b in zip(trained, new, strict=True))
     assert fresh.base is pol.base and fresh.model is not pol.model
+
+
+def test_outcome_flips_counts_what_noise_on_the_base_changes() -> None:
+    """``outcome_flips``: no noise changes nothing; saturating noise (the controls
+    driven at random to their limits, as the random policy that lands none) loses the
+    base's successes; a seed repeats its draw."""
+    from agents.residual_sizes import outcome_flips
+
+    rows = outcome_flips("Stabilize", "light", 2, [0.0, 5.0], seeds=(1,))
+    quiet, loud = rows
+    assert quiet["base_success"] == 1.0 and (quiet["won"], quiet["lost"]) == (0, 0)
+    assert quiet["success"] == quiet["base_success"]
+    assert loud["success"] == 0.0 and loud["lost"] == 2
+    assert outcome_flips("Stabilize", "light", 2, [5.0], seeds=(1,)) == [loud]
