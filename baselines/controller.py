@@ -160,6 +160,18 @@ class LandingGuidance:
     # always): in a tailwind the touchdown's ground-speed limit binds, and the put-down's
     # lower nose stops the float bleeding the speed
     put_down_tailwind: float = 0.0
+    # the rotor speed as the energy plan's last lever (rotor_gain > 0, with the stretch):
+    # where even the glide speeds' ratios cannot meet the glide the aim point needs (off
+    # the stretching leg and out of the flare), the rotor-speed reference moves rotor_gain
+    # rad/s per unit of glide ratio short of it, at most rotor_span either way and
+    # rotor_rate rad/s per s, and the trim collective rotor_collective rad per rad/s with
+    # it: the power-off trims glide about 3.1:1 at 110 rad/s (a 4 deg collective) and
+    # 3.6:1 at 92 rad/s (8 deg) at 40 m/s, against 3.4:1 at 100 rad/s, so a rotor spun up
+    # steepens a glide that is too high and a slower one stretches a glide that is short
+    rotor_gain: float = 0.0  # rad/s per unit of glide ratio
+    rotor_span: float = 0.0  # rad/s
+    rotor_rate: float = 2.0  # rad/s^2
+    rotor_collective: float = 0.0  # rad per rad/s
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -171,11 +183,13 @@ class LandingGuidance:
                 or self.flare_rate < 0 or self.stretch_angle < 0 or self.turn_rate <= 0
                 or not 0 <= self.weave_angle < math.pi / 2 or self.wind_plan < 0
                 or self.put_down_height < 0 or self.put_down_pitch < 0
-                or self.put_down_tailwind < 0):
+                or self.put_down_tailwind < 0 or self.rotor_gain < 0 or self.rotor_span < 0
+                or self.rotor_rate <= 0):
             raise ValueError("LandingGuidance: flare_tau_min and approach_speed must be > 0; "
                              "flare_height, flare_time, flare_ramp, speed_rate, flare_rate, "
-                             "stretch_angle, wind_plan and the put_down constants but its "
-                             "distance >= 0; turn_rate > 0; weave_angle in [0, pi/2)")
+                             "stretch_angle, wind_plan, rotor_gain, rotor_span and the "
+                             "put_down constants but its distance >= 0; turn_rate and "
+                             "rotor_rate > 0; weave_angle in [0, pi/2)")
 
 
 # the guidance of each landing task (tuned on the validation split, see baselines.tune)
@@ -197,7 +211,11 @@ GUIDANCE: dict[str, LandingGuidance] = {
     # over 15-45 m, 8-30 m and 3-4 deg) and confirmed on cases 200-499 (91.3 / 67.0 ->
     # 93.0 / 69.7 %): on the 500, 9 light and 20 moderate cases won, 0 and 4 lost; not in
     # a tailwind (validation, a 5 m/s one: 61 / 39 -> 56 / 35 % without the guard, the
-    # losses touching down at 30.1-30.6 m/s over the ground; 61 / 39 % with it)
+    # losses touching down at 30.1-30.6 m/s over the ground; 61 / 39 % with it); the
+    # rotor-speed lever, chosen on validation cases 0-199 (93.0 / 75.0 -> 95.0 / 78.0 %;
+    # gains 10-20 rad/s and spans 5-10 rad/s all 94-95 / 78-79 %) and confirmed on cases
+    # 200-499 (93.0 / 69.7 -> 94.7 / 74.7 %), its collective the power-off trims' -0.23 deg
+    # per rad/s about 100 rad/s (36-44 m/s)
     "ForcedLanding": LandingGuidance(
         approach_speed=38.93, aim_short=114.8, flare_time=1.783, flare_height=22.7,
         flare_pitch=0.04161, flare_rate=0.6991, speed_rate=2.177, dive_height=82.01,
@@ -207,7 +225,7 @@ GUIDANCE: dict[str, LandingGuidance] = {
         flare_sink_gain=0.1117, flare_tau_min=1.359,
         weave_angle=0.35, weave_floor=40.0, weave_margin=0.0, wind_plan=1.0,
         put_down_distance=30.0, put_down_height=8.0, put_down_pitch=3 * _DEG,
-        put_down_tailwind=2.0,
+        put_down_tailwind=2.0, rotor_gain=15.0, rotor_span=5.0, rotor_collective=-0.004,
     ),
 }
 
@@ -846,6 +864,7 @@ class LQRController:
         self._psi_cmd = np.zeros(n)  # the heading reference (held in the flare)
         self._psi_rate = np.zeros(n)  # the coordinated turn's heading rate
         self._bank = np.zeros(n)  # and its bank
+        self._omega_off = np.zeros(n)  # the rotor-speed reference's offset (rad/s)
         self._stretching = np.zeros(n, dtype=np.bool_)  # on the path-stretching leg
         self._weave_side = np.ones(n)  # the side the S-turn swings to next
         self._holding = np.zeros(n, dtype=np.bool_)  # wings level, the heading held
@@ -1028,6 +1047,8 @@ class LQRController:
         # the controller regulates its own height estimate: shift the flare's reference
         # by the estimate's offset from the measured height above the ground
         h_ref = np.where(fl, self._flare_h + (h - h_agl), h_path)
+        if g.rotor_gain > 0:
+            omega = omega + self._omega_off
         return v_ref, h_ref, psi_ref, y_path, omega
 
     def _glide_plan(
@@ -1159,6 +1180,22 @@ class LQRController:
             wanted = self._plan_cross * np.clip(to_go / self._plan_to_go, 0.0, 1.0)
             y_path = x[:, S.YE] + cross - wanted
             psi_ref = np.zeros(self._n)
+        if g.rotor_gain > 0 and g.stretch_angle > 0:
+            # the rotor-speed lever: the glide ratio the aim point needs against the one
+            # the chosen speed flies (over the ground towards the mark, in the wind plan)
+            need = (dist - g.aim_short) / np.maximum(h_energy - g.flare_height, 1.0)
+            if in_wind:
+                k = np.clip(np.searchsorted(speeds, speed) - 1, 0, len(speeds) - 2)
+                f = np.clip((speed - speeds[k]) / (speeds[k + 1] - speeds[k]), 0.0, 1.0)
+                rows = np.arange(len(speed))
+                flown = table[rows, k] + f * (table[rows, k + 1] - table[rows, k])
+            else:
+                flown = np.interp(speed, speeds, self._glide_ratio)
+            want = np.where(stretch | self._flaring, 0.0,
+                            np.clip(g.rotor_gain * (flown - need), -g.rotor_span, g.rotor_span))
+            step = g.rotor_rate * self.dt
+            self._omega_off = np.where(new, 0.0, self._omega_off
+                                       + np.clip(want - self._omega_off, -step, step))
         return speed, 1.0 / ratio, y_path, psi_ref
 
     # -------------------------------------------------------------- interface
@@ -1248,6 +1285,10 @@ class LQRController:
                 u_trim[:, C.THETA0] += rise * g.flare_collective
         elif self.task in GUIDANCE:
             z_ref[:, 7] += self._pitch_offset  # nose up in the flare
+        if self.task == "ForcedLanding" and self.guidance.rotor_collective:
+            u_trim = u_trim.copy()
+            u_trim[:, C.THETA0] += np.where(self._flaring, 0.0,
+                                            self.guidance.rotor_collective * self._omega_off)
         dz = zs - z_ref
         dz[:, 8] = _wrap(dz[:, 8])
         limits = ATTITUDE_ERROR_LIMIT.get(self.task)

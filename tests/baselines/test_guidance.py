@@ -19,7 +19,8 @@ G = 9.81
     "field, value",
     [("flare_rate", -0.1), ("stretch_angle", -0.2), ("turn_rate", 0.0), ("turn_rate", -1.0),
      ("speed_max", math.nan), ("weave_angle", -0.1), ("weave_angle", 2.0),
-     ("put_down_pitch", -0.01), ("put_down_height", -1.0), ("put_down_tailwind", -1.0)],
+     ("put_down_pitch", -0.01), ("put_down_height", -1.0), ("put_down_tailwind", -1.0),
+     ("rotor_gain", -1.0), ("rotor_span", -1.0), ("rotor_rate", 0.0)],
 )
 def test_guidance_constants_are_checked(field: str, value: float) -> None:
     with pytest.raises(ValueError, match="LandingGuidance"):
@@ -107,6 +108,60 @@ def test_s_turns_swing_either_side_while_high_off_the_stretch() -> None:
         ctrl._glide_plan(x, to_go, h, feat, sink)
     assert ctrl._weave_side[0] == -side and np.sign(ctrl._bank[0]) == -side
     assert abs(ctrl._bank[1]) < 1e-12
+
+
+def test_rotor_lever_moves_the_rotor_speed_reference_beyond_the_glides_reach() -> None:
+    """Off the stretching leg, a row too high for the steepest glide has its rotor-speed
+    reference raised, a row short of the flattest glide lowered, each at rotor_rate up
+    to rotor_span; a row within the reach of the glides it flies (approach_speed to
+    speed_max) keeps the nominal rotor speed."""
+    g = replace(GUIDANCE["ForcedLanding"], stretch_floor=1e4, weave_angle=0.0)
+    assert g.rotor_gain > 0 and g.rotor_span > 0 and g.rotor_collective < 0
+    ctrl = LQRController("ForcedLanding", "none", guidance=g)
+    ctrl._resize(3)
+    x, _, h, feat, sink = _plan_inputs(3, np.zeros(3), h=300.0)
+    lo, hi = ctrl._glide_ratio[0], ctrl._glide_ratio[-1]
+    # within reach: the ratio of a glide between the approach speed and the fastest
+    mid = np.interp(0.5 * (g.approach_speed + g.speed_max), ctrl._glide_speed, ctrl._glide_ratio)
+    ratio = np.array([lo - 0.5, hi + 0.5, mid])  # high, short, within reach
+    x[:, S.U] = g.approach_speed  # no speed above the approach's to count as height
+    to_go = g.aim_short + ratio * (300.0 - g.flare_height)
+    steps = 25  # 0.5 s: less than the span at rotor_rate
+    for _ in range(steps):
+        ctrl._glide_plan(x, to_go, h, feat, sink)
+    assert not ctrl._stretching.any()
+    ramp = min(g.rotor_rate * ctrl.dt * (steps - 1), g.rotor_span)  # from the second step
+    np.testing.assert_allclose(ctrl._omega_off, [ramp, -ramp, 0.0], atol=1e-9)
+    for _ in range(int(g.rotor_span / (g.rotor_rate * ctrl.dt)) + 10):
+        ctrl._glide_plan(x, to_go, h, feat, sink)
+    np.testing.assert_allclose(ctrl._omega_off, [g.rotor_span, -g.rotor_span, 0.0],
+                               atol=1e-9)
+    # the LQR's rotor-speed reference carries it
+    z = np.zeros((3, 16))
+    z[:, 0], z[:, 13] = g.approach_speed, 11.0
+    feat[:, 0], feat[:, 2] = to_go, 300.0
+    omega_ref = ctrl._references(x, z, feat, np.ones(3, dtype=np.bool_))[4]
+    np.testing.assert_allclose(omega_ref - ctrl.nominal_omega,
+                               [g.rotor_span, -g.rotor_span, 0.0], atol=1e-9)
+
+
+def test_rotor_lever_rests_on_the_power_off_trims() -> None:
+    """The lever's premise, from the trim solver: at the approach's speeds a power-off
+    glide held at a higher rotor speed is steeper and needs less collective, by the
+    guidance's rotor_collective per rad/s within 15 %."""
+    from alsr_gym.analysis.trim import trim
+    from alsr_gym.params.presets import alsr_av
+
+    g = GUIDANCE["ForcedLanding"]
+    params = alsr_av()
+    for speed in (36.0, 40.0, 44.0):
+        glides = [trim(params, speed, power_off=True, formulation="paper", rotor_speed=w)
+                  for w in (95.0, 100.0, 105.0)]
+        assert all(t.success for t in glides)
+        ratios = [-1.0 / math.tan(t.flight_path_angle) for t in glides]
+        assert ratios[0] > ratios[1] > ratios[2]
+        slope = (glides[2].u[4] - glides[0].u[4]) / 10.0
+        assert slope == pytest.approx(g.rotor_collective, rel=0.15)
 
 
 def test_attitude_flare_pitch_ramp() -> None:

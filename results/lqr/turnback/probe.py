@@ -1,13 +1,15 @@
 """Fly one change to the shipped ForcedLanding guidance on the v1 validation split.
 
     python results/lqr/turnback/probe.py TAG '{"constant": value, ...}' [FIRST:END] [--out DIR]
+        [--wind N E D] [--full-state]
 
 The LQR + EKF with ``GUIDANCE["ForcedLanding"]`` and the constants in the JSON object
 replaced flies validation cases FIRST to END - 1 (default 0:200) at light and moderate
 turbulence. Prints the success per level and, once a run tagged ``base_FIRST_END`` (the
 shipped guidance, '{}') is in DIR, the cases won and lost against it; writes each case's
-outcome to ``DIR/probe_TAG.json`` (DIR default: runs/probes, not tracked). The test split
-is never flown.
+outcome to ``DIR/probe_TAG.json`` (DIR default: runs/probes, not tracked). ``--wind``
+adds a steady wind (m/s north, east, down; the approach flies north), ``--full-state``
+flies the LQR without its filter. The test split is never flown.
 """
 
 from __future__ import annotations
@@ -32,14 +34,18 @@ def main() -> None:
     p.add_argument("changes", nargs="?", default="{}", help="JSON object of constants")
     p.add_argument("cases", nargs="?", default="0:200", help="FIRST:END")
     p.add_argument("--out", default="runs/probes")
+    p.add_argument("--wind", type=float, nargs=3, default=None, metavar=("N", "E", "D"))
+    p.add_argument("--full-state", action="store_true")
     a = p.parse_args()
     first, end = (int(v) for v in a.cases.split(":"))
     changes = json.loads(a.changes)
     guidance = dataclasses.replace(GUIDANCE["ForcedLanding"], **changes)
     t0 = time.time()
-    res = evaluate_batch(LQRController("ForcedLanding", "ekf", guidance=guidance),
-                         "ForcedLanding", list(LEVELS), end, split="validation",
-                         set_version="v1")
+    estimator = "none" if a.full_state else "ekf"
+    env_kwargs = {"wind": tuple(a.wind)} if a.wind else None
+    res = evaluate_batch(LQRController("ForcedLanding", estimator, guidance=guidance),
+                         "ForcedLanding", list(LEVELS), end, env_kwargs=env_kwargs,
+                         split="validation", set_version="v1")
     success = {lev: [int(bool(e["success"])) for e in res[i * end + first:(i + 1) * end]]
                for i, lev in enumerate(LEVELS)}
     out = Path(a.out)
