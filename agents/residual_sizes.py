@@ -14,7 +14,8 @@ policy's log std against the untrained network's. With ``--noise SD ...``, also 
 corrections of such sizes change outcomes at all (:func:`outcome_flips`): the base flown
 with seeded Gaussian noise of each SD added to its actions (0.041 is the residual's
 exploration noise in training, 0.3 x exp(-2)), the cases won and lost against the base
-alone. The test split is never flown.
+alone; ``--hold K`` holds each draw K control steps (correlated noise), ``--no-sizes``
+flies only the noise runs. The test split is never flown.
 """
 
 from __future__ import annotations
@@ -84,36 +85,47 @@ def correction_sizes(policy: PPOPolicy, task: str, level: str, n_cases: int,
 
 
 class _Noisy:
-    """The residual's base with seeded Gaussian noise of ``sd`` added to its actions."""
+    """The residual's base with seeded Gaussian noise of ``sd`` added to its actions, a
+    fresh draw every ``hold`` steps (1: white; more: held, so correlated in time)."""
 
     batched = True
 
-    def __init__(self, task: str, sd: float, seed: int) -> None:
+    def __init__(self, task: str, sd: float, seed: int, hold: int = 1) -> None:
         from .residual import lqr_base
 
+        if not isinstance(hold, int) or isinstance(hold, bool) or hold < 1:
+            raise ValueError(f"hold must be an int >= 1 (steps), got {hold!r}")
         self.base = lqr_base(task)
         self.sd = float(sd)
+        self.hold = hold
         self.rng = np.random.default_rng(seed)
+        self._noise: np.ndarray | None = None
+        self._step = 0
 
     def reset(self) -> None:
         self.base.reset()
+        self._noise, self._step = None, 0
 
     def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = True) -> tuple[np.ndarray, Any]:
         a, _ = self.base.predict(obs, None, episode_start)
         a = np.asarray(a, dtype=float)
-        noisy = a + self.sd * self.rng.standard_normal(a.shape) if self.sd > 0 else a
-        return np.asarray(np.clip(noisy, -1.0, 1.0), dtype=np.float32), state
+        if self.sd <= 0:
+            return np.asarray(a, dtype=np.float32), state
+        if self._noise is None or self._noise.shape != a.shape or self._step % self.hold == 0:
+            self._noise = self.sd * self.rng.standard_normal(a.shape)
+        self._step += 1
+        return np.asarray(np.clip(a + self._noise, -1.0, 1.0), dtype=np.float32), state
 
 
 def outcome_flips(task: str, level: str, n_cases: int, sds: list[float],
-                  seeds: tuple[int, ...] = (1, 2)) -> list[dict[str, Any]]:
+                  seeds: tuple[int, ...] = (1, 2), hold: int = 1) -> list[dict[str, Any]]:
     """The base (LQR + EKF) over ``n_cases`` v1 validation cases at ``level``, alone and
-    with Gaussian noise of each SD in ``sds`` (one seeded draw per seed in ``seeds``)
-    added to its actions: each noisy run's success and the cases it won and lost against
-    the base alone."""
+    with Gaussian noise of each SD in ``sds`` (one seeded draw per seed in ``seeds``, held
+    ``hold`` steps) added to its actions: each noisy run's success and the cases it won
+    and lost against the base alone."""
     def fly(sd: float, seed: int) -> np.ndarray:
-        res = evaluate_batch(_Noisy(task, sd, seed), task, [level], n_cases,
+        res = evaluate_batch(_Noisy(task, sd, seed, hold), task, [level], n_cases,
                              split="validation", set_version="v1")
         return np.array([bool(r["success"]) for r in res])
 
@@ -122,7 +134,8 @@ def outcome_flips(task: str, level: str, n_cases: int, sds: list[float],
     for sd in sds:
         for seed in seeds:
             s = fly(sd, seed)
-            out.append({"task": task, "sd": sd, "seed": seed, "base_success": float(base.mean()),
+            out.append({"task": task, "sd": sd, "hold": hold, "seed": seed,
+                        "base_success": float(base.mean()),
                         "success": float(s.mean()), "won": int((s & ~base).sum()),
                         "lost": int((~s & base).sum())})
     return out
@@ -159,12 +172,16 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--checkpoints", default="checkpoints/v1")
     p.add_argument("--noise", nargs="*", type=float, default=[],
                    help="SDs of the noise added to the base (outcome_flips)")
+    p.add_argument("--hold", type=int, default=1,
+                   help="control steps each noise draw is held (1: white noise)")
+    p.add_argument("--no-sizes", action="store_true",
+                   help="only the noise runs (no checkpoints flown)")
     p.add_argument("--out", default="runs/residual_sizes")
     a = p.parse_args(argv)
     args = argv if argv is not None else sys.argv[1:]
     t0 = time.time()
     rows: list[dict[str, Any]] = []
-    for task in a.tasks:
+    for task in a.tasks if not a.no_sizes else []:
         for seed in a.seeds:
             policy = PPOPolicy.load(f"{a.checkpoints}/residual_{task.lower()}_s{seed}")
             for kind, pol in (("trained", policy), ("untrained", untrained_like(policy, seed))):
@@ -174,7 +191,8 @@ def main(argv: list[str] | None = None) -> None:
                 print(f"{task} s{seed} {kind}: |correction| median "
                       f"{_mean(r['correction']['median']):.4f}, success {r['success']:.2f} "
                       f"({time.time() - t0:.0f} s)", flush=True)
-    flips = [f for task in a.tasks for f in outcome_flips(task, a.level, a.cases, a.noise)]
+    flips = [f for task in a.tasks
+             for f in outcome_flips(task, a.level, a.cases, a.noise, hold=a.hold)]
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "residual_sizes.json").write_text(json.dumps(
@@ -191,12 +209,20 @@ def main(argv: list[str] | None = None) -> None:
         "per-control median (or 95th percentile) of the absolute value over every step, "
         "then the mean over the seeds. The untrained network: the same configuration with "
         "fresh weights (`untrained_like`).",
+    ] if rows else [
+        "# Residual PPO's base under noise",
         "",
-        "| task | network | seeds | correction, median / p95 | base action, median / p95 | "
-        "sum of the corrections' sizes over the base's | log std | success |",
-        "|---|---|---|---|---|---|---|---|",
+        f"{a.cases} v1 validation cases per task at {a.level} turbulence; "
+        f"`python -m agents.residual_sizes {' '.join(args)}`; {time.time() - t0:.0f} s.",
     ]
-    for task in a.tasks:
+    if rows:
+        lines += [
+            "",
+            "| task | network | seeds | correction, median / p95 | base action, median / "
+            "p95 | sum of the corrections' sizes over the base's | log std | success |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+    for task in a.tasks if rows else []:
         for kind in ("trained", "untrained"):
             sel = [r for r in rows if r["task"] == task and r["network"] == kind]
             med = np.mean([_mean(r["correction"]["median"]) for r in sel])
@@ -213,15 +239,18 @@ def main(argv: list[str] | None = None) -> None:
     if flips:
         lines += [
             "",
-            "Do corrections of these sizes change outcomes? The base alone and with seeded "
-            "Gaussian noise of each SD added to its actions at every step (0.041: the "
-            "residual's exploration noise in training); cases won / lost against the base:",
+            ("Do corrections of these sizes change outcomes? " if rows else "")
+            + "The base alone and with seeded "
+            "Gaussian noise of each SD added to its actions, a fresh draw every "
+            f"{a.hold} control step{'s' if a.hold > 1 else ''} (0.041: the residual's "
+            "exploration noise in training); cases won / lost against the base:",
             "",
-            "| task | base success | noise SD | seed | success | won | lost |",
-            "|---|---|---|---|---|---|---|",
+            "| task | base success | noise SD | held (steps) | seed | success | won | lost |",
+            "|---|---|---|---|---|---|---|---|",
         ]
-        lines += [f"| {f['task']} | {f['base_success']:.2f} | {f['sd']:g} | {f['seed']} | "
-                  f"{f['success']:.2f} | {f['won']} | {f['lost']} |" for f in flips]
+        lines += [f"| {f['task']} | {f['base_success']:.2f} | {f['sd']:g} | {f['hold']} | "
+                  f"{f['seed']} | {f['success']:.2f} | {f['won']} | {f['lost']} |"
+                  for f in flips]
     (out / "residual_sizes.md").write_text("\n".join(lines) + "\n")
     print(f"wrote {out / 'residual_sizes.md'}")
 

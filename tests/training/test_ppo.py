@@ -307,3 +307,25 @@ def test_outcome_flips_counts_what_noise_on_the_base_changes() -> None:
     assert quiet["success"] == quiet["base_success"]
     assert loud["success"] == 0.0 and loud["lost"] == 2
     assert outcome_flips("Stabilize", "light", 2, [5.0], seeds=(1,)) == [loud]
+
+
+def test_held_noise_repeats_each_draw_for_hold_steps() -> None:
+    """``_Noisy(hold=k)``: each Gaussian draw is added for k control steps, then a fresh
+    one; the draws are the seeded generator's; a hold below one step is refused."""
+    from agents.residual_sizes import _Noisy
+
+    class Zero:  # a base whose action is zero, so the action is the noise itself
+        def predict(self, obs, state=None, episode_start=None):
+            return np.zeros((2, 3)), None
+
+        def reset(self) -> None:
+            pass
+
+    noisy = _Noisy("Stabilize", 0.1, seed=7, hold=3)
+    noisy.base = Zero()
+    acts = [noisy.predict(np.zeros((2, 5)))[0] for _ in range(7)]
+    expect = 0.1 * np.random.default_rng(7).standard_normal((3, 2, 3))
+    for i, a in enumerate(acts):
+        np.testing.assert_allclose(a, np.clip(expect[i // 3], -1, 1).astype(np.float32))
+    with pytest.raises(ValueError, match="hold"):
+        _Noisy("Stabilize", 0.1, seed=7, hold=0)
