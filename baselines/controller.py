@@ -655,6 +655,13 @@ class LQRController:
     ``predict`` takes one observation (k,) or a batch (n, k): row i is aircraft i, with
     its own estimator and guidance state, restarted where ``episode_start[i]`` is set (or
     by :meth:`reset`, which restarts every row); a batch of another size starts afresh.
+
+    ``reference_offset`` (None, or an (n, NZ) array for a batch of n rows) is added to
+    the reference vector the gains act on, after the guidance made it (its columns the
+    design states of :mod:`baselines.lqr`: u, v, w, p, q, r, bank, pitch, heading,
+    altitude, cross-track position, rotor speed; SI): a hook for an agent that acts on
+    the guidance rather than on the controls. Where the flare frees a state, its offset
+    still applies.
     """
 
     batched = True
@@ -766,6 +773,7 @@ class LQRController:
             else None
         )
         self.name = "LQR + EKF" if estimator == "ekf" else "LQR (full state)"
+        self.reference_offset: np.ndarray | None = None
         self._resize(0)
 
     @classmethod
@@ -1289,6 +1297,12 @@ class LQRController:
             u_trim = u_trim.copy()
             u_trim[:, C.THETA0] += np.where(self._flaring, 0.0,
                                             self.guidance.rotor_collective * self._omega_off)
+        if self.reference_offset is not None:
+            off = np.asarray(self.reference_offset, dtype=float)
+            if off.shape != z_ref.shape or not np.isfinite(off).all():
+                raise ValueError(f"reference_offset must be a finite array of shape "
+                                 f"{z_ref.shape}, got shape {off.shape}")
+            z_ref = z_ref + off
         dz = zs - z_ref
         dz[:, 8] = _wrap(dz[:, 8])
         limits = ATTITUDE_ERROR_LIMIT.get(self.task)

@@ -271,3 +271,34 @@ def test_the_wind_designs_are_the_defaults_where_chosen() -> None:
         "ForcedLanding"] > 0
     rec = LQRController("Recovery", "ekf")
     assert rec.wind_tau == 0.0 and rec.estimator is not None and rec.estimator.Q[13, 13] == 0.0
+
+
+def test_reference_offset_moves_the_gains_reference_only() -> None:
+    """``reference_offset``: a zero offset changes nothing; an offset on the forward
+    speed moves the command by the gains times it (the unclipped action is linear in
+    it: half the offset, half the change); a wrongly shaped or non-finite one is
+    refused."""
+    from baselines.controller import NZ
+
+    env = gym.make("ALSR/Stabilize-v1", turbulence="none")
+    obs, _ = env.reset(seed=3)
+    obs2 = np.stack([obs, obs])
+
+    def first_action(offset: np.ndarray | None) -> np.ndarray:
+        ctrl = LQRController("Stabilize", "ekf")
+        ctrl.reference_offset = offset
+        return np.asarray(ctrl.predict(obs2)[0], dtype=np.float64)
+
+    none = first_action(None)
+    np.testing.assert_array_equal(first_action(np.zeros((2, NZ))), none)
+    off = np.zeros((2, NZ))
+    off[:, 0] = [0.2, 0.1]  # m/s of forward speed
+    moved = first_action(off)
+    d = moved - none
+    assert np.abs(d[0]).max() > 1e-4  # the speed offset acts
+    np.testing.assert_allclose(d[1], 0.5 * d[0], atol=2e-6)  # float32 actions
+    ctrl = LQRController("Stabilize", "ekf")
+    for bad in (np.zeros((2, NZ - 1)), np.full((2, NZ), np.nan)):
+        ctrl.reference_offset = bad
+        with pytest.raises(ValueError, match="reference_offset"):
+            ctrl.predict(obs2)
