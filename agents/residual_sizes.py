@@ -241,9 +241,11 @@ def main(argv: list[str] | None = None) -> None:
             "",
             ("Do corrections of these sizes change outcomes? " if rows else "")
             + "The base alone and with seeded "
-            "Gaussian noise of each SD added to its actions, a fresh draw every "
-            f"{a.hold} control step{'s' if a.hold > 1 else ''} (0.041: the residual's "
-            "exploration noise in training); cases won / lost against the base:",
+            "Gaussian noise of each SD added to its actions, "
+            + (f"a fresh draw every {a.hold} control steps" if a.hold > 1
+               else "a fresh draw at every control step")
+            + " (0.041: the residual's exploration noise in training); cases won / lost "
+            "against the base:",
             "",
             "| task | base success | noise SD | held (steps) | seed | success | won | lost |",
             "|---|---|---|---|---|---|---|---|",
