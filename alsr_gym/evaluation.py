@@ -583,6 +583,9 @@ def task_metric(task: str, r: dict[str, Any]) -> str:
             f"time to recover {r.get('time_to_recover', math.nan):.2f} s, altitude loss "
             f"{r.get('altitude_loss', math.nan):.1f} m"
         )
+    if not math.isfinite(r.get("touchdown_sink_rate", math.nan)):
+        # no episode reached the ground: its touchdown figures are undefined
+        return f"no touchdown, {r.get('distance_from_mark', math.nan):.1f} m from mark"
     return (
         f"sink {r.get('touchdown_sink_rate', math.nan):.2f} m/s, "
         f"{r.get('distance_from_mark', math.nan):.1f} m from mark, "

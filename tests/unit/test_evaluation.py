@@ -91,3 +91,15 @@ def test_agents_evaluate_re_exports_the_same_objects() -> None:
     for name in ("evaluate", "run_episode", "summarize", "wilson", "ZeroPolicy",
                  "RandomPolicy", "Summary"):
         assert getattr(old, name) is getattr(ev, name)
+
+
+def test_task_metric_says_when_nothing_touched_down() -> None:
+    """The landing tasks' cell: the touchdown figures where some episode touched down,
+    'no touchdown' (not NaN) where none did."""
+    got = ev.task_metric("Landing", {"touchdown_sink_rate": 1.234, "distance_from_mark": 5.0,
+                                     "touchdown_ground_speed": 25.0})
+    assert got == "sink 1.23 m/s, 5.0 m from mark, 25.0 m/s"
+    none = ev.task_metric("ForcedLanding", {"touchdown_sink_rate": math.nan,
+                                            "distance_from_mark": 531.4,
+                                            "touchdown_ground_speed": math.nan})
+    assert none == "no touchdown, 531.4 m from mark" and "nan" not in none
