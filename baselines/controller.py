@@ -1107,12 +1107,14 @@ class LQRController:
                             lo, hi)
             speeds = self._glide_speed
 
-            def ratio_at(speed: float) -> np.ndarray | float:
+            def ratio_at(speed: float | np.ndarray) -> np.ndarray | float:
+                # the glide ratio at one speed for every row, or at each row's own
                 if not in_wind:
-                    return float(np.interp(speed, speeds, self._glide_ratio))
-                k = int(np.clip(np.searchsorted(speeds, speed) - 1, 0, len(speeds) - 2))
-                f = float(np.clip((speed - speeds[k]) / (speeds[k + 1] - speeds[k]), 0, 1))
-                return table[:, k] + f * (table[:, k + 1] - table[:, k])
+                    return np.interp(speed, speeds, self._glide_ratio)
+                k = np.clip(np.searchsorted(speeds, speed) - 1, 0, len(speeds) - 2)
+                f = np.clip((speed - speeds[k]) / (speeds[k + 1] - speeds[k]), 0, 1)
+                rows = np.arange(len(table))
+                return table[rows, k] + f * (table[rows, k + 1] - table[rows, k])
 
             def heading_for(track: np.ndarray) -> np.ndarray:
                 # the heading whose track is ``track``: crabbed into the cross wind
@@ -1192,13 +1194,7 @@ class LQRController:
             # the rotor-speed lever: the glide ratio the aim point needs against the one
             # the chosen speed flies (over the ground towards the mark, in the wind plan)
             need = (dist - g.aim_short) / np.maximum(h_energy - g.flare_height, 1.0)
-            if in_wind:
-                k = np.clip(np.searchsorted(speeds, speed) - 1, 0, len(speeds) - 2)
-                f = np.clip((speed - speeds[k]) / (speeds[k + 1] - speeds[k]), 0.0, 1.0)
-                rows = np.arange(len(speed))
-                flown = table[rows, k] + f * (table[rows, k + 1] - table[rows, k])
-            else:
-                flown = np.interp(speed, speeds, self._glide_ratio)
+            flown = ratio_at(speed)
             want = np.where(stretch | self._flaring, 0.0,
                             np.clip(g.rotor_gain * (flown - need), -g.rotor_span, g.rotor_span))
             step = g.rotor_rate * self.dt
