@@ -27,11 +27,11 @@ import gymnasium as gym
 import numpy as np
 import torch
 from stable_baselines3 import PPO
-from stable_baselines3.common.vec_env import VecEnvWrapper, VecNormalize
+from stable_baselines3.common.vec_env import VecNormalize
 
 from agents.config import residual_config
 from agents.ppo import policy_action
-from agents.residual import lqr_base
+from agents.residual import ResidualLQRVecEnv, lqr_base
 from alsr_gym.envs.sb3 import AutogyroSB3VecEnv
 from alsr_gym.evaluation import evaluate_batch
 from baselines.controller import NZ
@@ -52,32 +52,14 @@ def offsets(actions: np.ndarray) -> np.ndarray:
     return out
 
 
-class GuidanceResidualVecEnv(VecEnvWrapper):
-    """The batched env flown by the LQR + EKF, the agent's action moving its references."""
+class GuidanceResidualVecEnv(ResidualLQRVecEnv):
+    """The batched env flown by the LQR + EKF, the agent's action moving its references
+    (the residual's wrapper, its base restarted with each env, but nothing added to the
+    base's action)."""
 
     def __init__(self, venv: Any) -> None:
-        super().__init__(venv, action_space=gym.spaces.Box(-1.0, 1.0, (len(CHANNELS),),
-                                                            np.float32))
-        self.base = lqr_base(TASK)
-        self._obs: np.ndarray | None = None
-        self._start = np.ones(venv.num_envs, dtype=np.bool_)
-
-    def reset(self) -> np.ndarray:
-        obs = np.asarray(self.venv.reset())
-        self.base.reset()
-        self._start[:] = True
-        self._obs = obs
-        return obs
-
-    def env_method(self, method_name: str, *args: Any, indices: Any = None,
-                   **kwargs: Any) -> list[Any]:
-        out: list[Any] = self.venv.env_method(method_name, *args, indices=indices, **kwargs)
-        if method_name == "reset":
-            for k, i in enumerate(self.venv.env_indices(indices)):
-                self._start[i] = True
-                if self._obs is not None:
-                    self._obs[i] = out[k]
-        return out
+        super().__init__(venv, scale=0.0)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (len(CHANNELS),), np.float32)
 
     def step_async(self, actions: np.ndarray) -> None:
         assert self._obs is not None, "reset() first"
@@ -85,12 +67,6 @@ class GuidanceResidualVecEnv(VecEnvWrapper):
         act, _ = self.base.predict(self._obs, None, self._start)
         self._start[:] = False
         self.venv.step_async(act)
-
-    def step_wait(self) -> Any:
-        obs, rewards, dones, infos = self.venv.step_wait()
-        self._start |= np.asarray(dones, dtype=np.bool_)
-        self._obs = np.asarray(obs)
-        return obs, rewards, dones, infos
 
 
 class GuidanceResidualPolicy:
