@@ -99,12 +99,20 @@ def run_job(job: Job, out: str) -> dict[str, Any]:
 PROGRESS_EVERY_S = 300.0
 
 
+# the rows a running job's rate is read over: four evaluation intervals (800 k steps at
+# PPO's 200 k), so that one slow interval (another process on the cores for a minute, a
+# checkpoint written) does not set the whole estimate; from one interval, three 36 M-step
+# jobs 2 M steps in read 126 min left where they took about 84
+RATE_ROWS = 5
+
+
 def curve_tail(folder: Path) -> list[tuple[int, float]]:
-    """(steps, seconds) of a run folder's newest two learning-curve rows, oldest first;
-    empty without a row (no folder, a header only, a row cut off mid-write)."""
+    """(steps, seconds) of a run folder's newest :data:`RATE_ROWS` learning-curve rows,
+    oldest first; empty without a row (no folder, a header only, a row cut off
+    mid-write)."""
     try:
         lines = (folder / "learning_curve.csv").read_text().splitlines()[1:]
-        return [(int(r.split(",")[0]), float(r.split(",")[1])) for r in lines[-2:]]
+        return [(int(r.split(",")[0]), float(r.split(",")[1])) for r in lines[-RATE_ROWS:]]
     except (OSError, ValueError, IndexError):
         return []
 
@@ -115,12 +123,13 @@ def tail_steps(tail: list[tuple[int, float]]) -> int:
 
 
 def tail_rate(tail: list[tuple[int, float]]) -> float | None:
-    """The training rate in steps per second (evaluations included) between a
-    :func:`curve_tail`'s two rows (one row alone: from the job's start); None without a
-    row."""
+    """The training rate in steps per second (evaluations included) from a
+    :func:`curve_tail`'s oldest row to its newest (one row alone: from the job's start);
+    None without a row."""
     if not tail:
         return None
-    (s0, t0), (s1, t1) = [(0, 0.0), *tail][-2:]
+    rows = [(0, 0.0), *tail] if len(tail) == 1 else tail
+    (s0, t0), (s1, t1) = rows[0], rows[-1]
     return (s1 - s0) / (t1 - t0) if t1 > t0 and s1 > s0 else None
 
 
@@ -133,7 +142,7 @@ def steps_recorded(folder: Path) -> int:
 
 def rate_of(folder: Path) -> float | None:
     """A running job's training rate in steps per second, from its learning curve's newest
-    two rows (:func:`tail_rate`): the job's own pace, whatever else shares the machine."""
+    rows (:func:`tail_rate`): the job's own pace, whatever else shares the machine."""
     return tail_rate(curve_tail(folder))
 
 

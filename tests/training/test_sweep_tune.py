@@ -106,6 +106,16 @@ def test_sweep_estimate_schedules_each_kind_at_its_rate(tmp_path: Path) -> None:
         "timesteps,wall_s,eval_success,eval_return\n200000,100.0,0.9,90.0\n"
         "400000,140.0,0.9,90.0\n")
     assert sweep.rate_of(run) == pytest.approx(5000.0)
+    # over the newest RATE_ROWS rows: one slow interval at the end (here 40 s where the
+    # others took 20) does not set the rate alone
+    rows = [(200_000 * k, 20.0 * k + (20.0 if k == 8 else 0.0)) for k in range(1, 9)]
+    (run / "learning_curve.csv").write_text(
+        "timesteps,wall_s,eval_success,eval_return\n"
+        + "".join(f"{s},{t},0.9,90.0\n" for s, t in rows))
+    (s0, t0), (s1, t1) = rows[-sweep.RATE_ROWS], rows[-1]
+    assert sweep.RATE_ROWS > 2
+    assert sweep.rate_of(run) == pytest.approx((s1 - s0) / (t1 - t0))
+    assert sweep.rate_of(run) > 1.3 * 200_000 / 40.0  # the last interval's alone: 5000
 
 
 def test_zoo_file_is_the_configs() -> None:
