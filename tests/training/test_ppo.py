@@ -78,8 +78,9 @@ def test_shipped_checkpoint_reproduces_its_metrics(name: str, entry: dict) -> No
 
 
 # the v1 agents trained before runs recorded their versions (docs/checkpoints.md): 30 M
-# and 36 M steps a seed, hours of this project's two cores each
-UNRECORDED = {f"ppo_{task}_s{seed}" for task in ("landing", "forcedlanding") for seed in range(3)}
+# steps a seed, hours of this project's two cores each (PPO ForcedLanding's three were
+# trained again from scratch with the record, runs/v21)
+UNRECORDED = {f"ppo_landing_s{seed}" for seed in range(3)}
 
 
 def test_shipped_v1_agents_record_what_they_reproduce_on() -> None:
