@@ -224,11 +224,12 @@ CONFIGS: dict[str, PPOConfig] = {
     # touchdown sink 14 m/s at 6 M steps, 6 m/s at 12 M (results/ppo/forcedlanding/).
     # v4: the v3 hyperparameters on the reward with the concave crash grade and the
     # energy term unsaturated to 150 m off the path (the v3 seeds flared to 6 m/s but
-    # crossed the mark 50-190 m high and landed 115-463 m past it); the shipped seeds
-    # trained on it for 9.6 M steps (8abfcb8), then to 36 M on the energy height against
-    # a path to 100 m short of the mark (following the height alone, they dived at it);
-    # seed 0 first landed at 23.6 M steps and was still climbing at 36 M (0.12 validation
-    # success), seeds 1 and 2 never landed
+    # crossed the mark 50-190 m high and landed 115-463 m past it), then the energy height
+    # against a path to 100 m short of the mark (following the height alone, the agents
+    # dived at it). The first seeds, trained 9.6 M steps on the first change (8abfcb8)
+    # and then to 36 M on the second, landed one seed in three (0.12 validation success);
+    # the shipped ones, 36 M steps from scratch on the final reward (runs/v21), none
+    # (seed 1: 0.04 at best; results/ppo/forcedlanding/)
     "ForcedLanding": PPOConfig(
         "ForcedLanding", version="v4", total_timesteps=36_000_000, gamma=0.999,
         gae_lambda=0.98, n_steps=1024, batch_size=8192, eval_cases=50,
