@@ -102,7 +102,7 @@ PROGRESS_EVERY_S = 300.0
 # the rows a running job's rate is read over: four evaluation intervals (800 k steps at
 # PPO's 200 k), so that one slow interval (another process on the cores for a minute, a
 # checkpoint written) does not set the whole estimate; from one interval, three 36 M-step
-# jobs 2 M steps in read 126 min left where they took about 84
+# jobs 2 M steps (5 min) in read 126 min left, and finished 60 min later
 RATE_ROWS = 5
 
 
