@@ -172,6 +172,12 @@ class LandingGuidance:
     rotor_span: float = 0.0  # rad/s
     rotor_rate: float = 2.0  # rad/s^2
     rotor_collective: float = 0.0  # rad per rad/s
+    # the turn back (turn_back_rate > 0): off the stretching leg, while the heading is more
+    # than turn_back_error off the one wanted (the mark far off the nose where a close
+    # start's stretching leg ends), the bank may reach that of a turn at turn_back_rate
+    # instead of turn_rate; within it the turn_rate cap holds again
+    turn_back_rate: float = 0.0  # rad/s (0: turn_rate throughout)
+    turn_back_error: float = 60 * _DEG  # rad
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -184,12 +190,14 @@ class LandingGuidance:
                 or not 0 <= self.weave_angle < math.pi / 2 or self.wind_plan < 0
                 or self.put_down_height < 0 or self.put_down_pitch < 0
                 or self.put_down_tailwind < 0 or self.rotor_gain < 0 or self.rotor_span < 0
-                or self.rotor_rate <= 0):
+                or self.rotor_rate <= 0 or self.turn_back_rate < 0
+                or not 0 <= self.turn_back_error <= math.pi):
             raise ValueError("LandingGuidance: flare_tau_min and approach_speed must be > 0; "
                              "flare_height, flare_time, flare_ramp, speed_rate, flare_rate, "
                              "stretch_angle, wind_plan, rotor_gain, rotor_span and the "
-                             "put_down constants but its distance >= 0; turn_rate and "
-                             "rotor_rate > 0; weave_angle in [0, pi/2)")
+                             "put_down constants but its distance, turn_back_rate >= 0; "
+                             "turn_rate and rotor_rate > 0; weave_angle in [0, pi/2); "
+                             "turn_back_error in [0, pi]")
 
 
 # the guidance of each landing task (tuned on the validation split, see baselines.tune)
@@ -215,7 +223,10 @@ GUIDANCE: dict[str, LandingGuidance] = {
     # rotor-speed lever, chosen on validation cases 0-199 (93.0 / 75.0 -> 95.0 / 78.0 %;
     # gains 10-20 rad/s and spans 5-10 rad/s all 94-95 / 78-79 %) and confirmed on cases
     # 200-499 (93.0 / 69.7 -> 94.7 / 74.7 %), its collective the power-off trims' -0.23 deg
-    # per rad/s about 100 rad/s (36-44 m/s)
+    # per rad/s about 100 rad/s (36-44 m/s); the turn back's bank, chosen on validation
+    # cases 0-199 (95.0 / 78.0 -> 97.0 / 81.5 %; 0.21-0.24 rad/s beyond 45-60 deg and
+    # 0.26-0.30 beyond 50-60 deg all 96-97.5 / 79.5-81.5 %) and confirmed on cases 200-599 (95.2 / 73.5 ->
+    # 97.0 / 75.5 %: 9 light and 17 moderate cases won, 2 and 9 lost; results/lqr/turnback/)
     "ForcedLanding": LandingGuidance(
         approach_speed=38.93, aim_short=114.8, flare_time=1.783, flare_height=22.7,
         flare_pitch=0.04161, flare_rate=0.6991, speed_rate=2.177, dive_height=82.01,
@@ -226,6 +237,7 @@ GUIDANCE: dict[str, LandingGuidance] = {
         weave_angle=0.35, weave_floor=40.0, weave_margin=0.0, wind_plan=1.0,
         put_down_distance=30.0, put_down_height=8.0, put_down_pitch=3 * _DEG,
         put_down_tailwind=2.0, rotor_gain=15.0, rotor_span=5.0, rotor_collective=-0.004,
+        turn_back_rate=0.24, turn_back_error=60 * _DEG,
     ),
 }
 
@@ -1160,6 +1172,9 @@ class LQRController:
             psi = x[:, S.PSI]
             err = _wrap(want - psi)
             most = np.arctan(v * g.turn_rate / 9.81)
+            if g.turn_back_rate > 0:
+                turning_back = ~stretch & (np.abs(err) > g.turn_back_error)
+                most = np.where(turning_back, np.arctan(v * g.turn_back_rate / 9.81), most)
             # wings level from final_height down (no turn near the ground)
             level = self._flaring | (h < g.final_height)
             bank = np.where(level, 0.0, np.clip(1.5 * err, -most, most))

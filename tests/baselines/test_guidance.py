@@ -20,7 +20,8 @@ G = 9.81
     [("flare_rate", -0.1), ("stretch_angle", -0.2), ("turn_rate", 0.0), ("turn_rate", -1.0),
      ("speed_max", math.nan), ("weave_angle", -0.1), ("weave_angle", 2.0),
      ("put_down_pitch", -0.01), ("put_down_height", -1.0), ("put_down_tailwind", -1.0),
-     ("rotor_gain", -1.0), ("rotor_span", -1.0), ("rotor_rate", 0.0)],
+     ("rotor_gain", -1.0), ("rotor_span", -1.0), ("rotor_rate", 0.0),
+     ("turn_back_rate", -0.1), ("turn_back_error", -0.1), ("turn_back_error", 4.0)],
 )
 def test_guidance_constants_are_checked(field: str, value: float) -> None:
     with pytest.raises(ValueError, match="LandingGuidance"):
@@ -56,6 +57,26 @@ def test_coordinated_turn_bank_and_rate() -> None:
     want = np.clip(1.5 * errors, -most, most)
     np.testing.assert_allclose(ctrl._bank, want, atol=1e-12)
     np.testing.assert_allclose(ctrl._psi_rate, G * np.tan(want) / v, rtol=1e-12, atol=1e-15)
+
+
+def test_turn_back_banks_to_its_own_rate_far_off_the_heading() -> None:
+    """Off the stretching leg, a heading error beyond ``turn_back_error`` caps the bank at
+    a turn at ``turn_back_rate``, atan(V turn_back_rate / g); within it, at ``turn_rate``;
+    without the turn back (rate 0) at ``turn_rate`` at every error."""
+    base = replace(GUIDANCE["ForcedLanding"], stretch_floor=1e4, weave_angle=0.0)
+    assert base.turn_back_rate > base.turn_rate
+    errors = np.array([-1.3, -0.95, 0.95, 1.3])  # rad: 74 and 54 deg, either side
+    v = 36.0
+    for g, far in ((base, base.turn_back_rate), (replace(base, turn_back_rate=0.0),
+                                                  base.turn_rate)):
+        ctrl = LQRController("ForcedLanding", "none", guidance=g)
+        ctrl._resize(len(errors))
+        x, to_go, h, feat, sink = _plan_inputs(len(errors), -errors, v)
+        for _ in range(300):  # 6 s: every bank reached at 10 deg/s
+            ctrl._glide_plan(x, to_go, h, feat, sink)
+        beyond = np.abs(errors) > g.turn_back_error
+        most = np.where(beyond, math.atan(v * far / G), math.atan(v * g.turn_rate / G))
+        np.testing.assert_allclose(ctrl._bank, np.sign(errors) * most, atol=1e-12)
 
 
 def test_bank_moves_at_ten_degrees_per_second() -> None:
