@@ -77,20 +77,14 @@ def test_shipped_checkpoint_reproduces_its_metrics(name: str, entry: dict) -> No
     assert np.isfinite(s.metrics["return"][1])
 
 
-# the v1 agents trained before runs recorded their versions (docs/checkpoints.md): 30 M
-# steps a seed, hours of this project's two cores each (PPO ForcedLanding's three were
-# trained again from scratch with the record, runs/v21)
-UNRECORDED = {f"ppo_landing_s{seed}" for seed in range(3)}
-
-
 def test_shipped_v1_agents_record_what_they_reproduce_on() -> None:
     """Every v1 agent's config.json names the commit, Python and package versions its
-    training reproduces on, those constraints-cpu.txt pins, but the agents listed above
-    (which the docs name); a run published without them, or trained on other versions,
+    training reproduces on, those constraints-cpu.txt pins (the last agents without the
+    record, PPO Landing's and ForcedLanding's, were trained again from scratch with it:
+    runs/v22, runs/v21); a run published without them, or trained on other versions,
     fails here."""
     from agents.provenance import RESULT_PACKAGES
 
-    docs = (ROOT / "docs" / "checkpoints.md").read_text()
     # ... and they are the versions the README's install pins
     pins = dict(line.split("==") for line in (ROOT / "constraints-cpu.txt").read_text()
                 .splitlines() if "==" in line and not line.startswith("#"))
@@ -98,10 +92,6 @@ def test_shipped_v1_agents_record_what_they_reproduce_on() -> None:
     assert len(folders) >= 35
     for folder in folders:
         meta = json.loads((folder / "config.json").read_text())
-        if folder.name in UNRECORDED:
-            assert "packages" not in meta, f"{folder.name} records its versions: unlist it"
-            assert folder.name in docs, f"docs/checkpoints.md does not list {folder.name}"
-            continue
         assert set(meta.get("packages", ())) == set(RESULT_PACKAGES), folder.name
         recorded = {k: (v or "").split("+")[0] for k, v in meta["packages"].items()}
         assert all(recorded[k] == v.split("+")[0] for k, v in pins.items()), folder.name
