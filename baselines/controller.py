@@ -224,9 +224,10 @@ GUIDANCE: dict[str, LandingGuidance] = {
     # gains 10-20 rad/s and spans 5-10 rad/s all 94-95 / 78-79 %) and confirmed on cases
     # 200-499 (93.0 / 69.7 -> 94.7 / 74.7 %), its collective the power-off trims' -0.23 deg
     # per rad/s about 100 rad/s (36-44 m/s); the turn back's bank, chosen on validation
-    # cases 0-199 (95.0 / 78.0 -> 97.0 / 81.5 %; 0.21-0.24 rad/s beyond 45-60 deg and
-    # 0.26-0.30 beyond 50-60 deg all 96-97.5 / 79.5-81.5 %) and confirmed on cases 200-599 (95.2 / 73.5 ->
-    # 97.0 / 75.5 %: 9 light and 17 moderate cases won, 2 and 9 lost; results/lqr/turnback/)
+    # cases 0-199 (95.0 / 78.0 -> 97.0 / 81.5 %; 0.21-0.24 rad/s beyond 45-60 deg, 0.26
+    # beyond 50-60 and 0.28-0.30 beyond 60 deg all 96-97.5 / 79.5-81.5 %) and confirmed on
+    # cases 200-599 (95.2 / 73.5 -> 97.0 / 75.5 %: 9 light and 17 moderate cases won, 2
+    # and 9 lost; results/lqr/turnback/)
     "ForcedLanding": LandingGuidance(
         approach_speed=38.93, aim_short=114.8, flare_time=1.783, flare_height=22.7,
         flare_pitch=0.04161, flare_rate=0.6991, speed_rate=2.177, dive_height=82.01,
