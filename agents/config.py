@@ -188,7 +188,7 @@ TUNED: dict[str, Any] = {
 # Landing and v0 of the others selected on 20 cases of the scored v0 set); v3: Stabilize
 # and Recovery with the tuned hyperparameters, Landing with the start curriculum and twice
 # the steps; v4: Recovery with the second study's hyperparameters and speed weight,
-# Landing with 30 M steps (the v3 runs continued from their best models)
+# Landing with 30 M steps (shipped: three seeds from scratch, runs/v22)
 CONFIGS: dict[str, PPOConfig] = {
     # v3: the tuned hyperparameters (TUNED)
     "Stabilize": PPOConfig(
@@ -210,8 +210,10 @@ CONFIGS: dict[str, PPOConfig] = {
     # the start curriculum over the first 3 M (agents.curriculum). Seed 0 with it reached
     # 10 % validation success at 11 M steps; without it, the v2 seed 0 resumed to 12 M
     # stayed at 0 % (results/curriculum/). v4: 30 M steps, the curriculum over the same
-    # first 3 M; the v3 seeds, still climbing at 12 M, were continued from their best
-    # models (results/ppo/landing/)
+    # first 3 M. The v3 seeds, still climbing at 12 M, were first continued from their
+    # best models (0.56 / 0.23 mean validation success, light / moderate, but no command
+    # retrains them); the shipped ones are three seeds from scratch by the recorded
+    # command (runs/v22: 0.35 / 0.10; results/ppo/landing/)
     "Landing": PPOConfig(
         "Landing", version="v4", total_timesteps=30_000_000, gamma=0.999, gae_lambda=0.98,
         n_steps=1024, batch_size=8192, eval_cases=50, start_curriculum=0.1,
