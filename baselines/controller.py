@@ -21,12 +21,13 @@ Guidance (classical, on top of the SAS, giving the references it tracks):
   to the mark until the glide, after the turn back, reaches the aim point; then homing on
   the mark, wings level from ``final_height`` down. Turns are coordinated: an outer loop
   on the heading gives the bank (1.5 x the heading error, at most the bank of a turn at
-  ``turn_rate``) and the SAS tracks it with the turn's yaw and pitch rates. The flare is
-  an attitude flare with its own gains: the pitch reference rises at ``flare_rate`` to
-  ``flare_pitch`` (plus ``flare_sink_gain`` times the sink above a constant
-  time-to-touchdown profile), the collective by ``flare_collective`` over ``flare_ramp``
-  s from ``cushion_height`` down, the speed, vertical speed, heading, height and rotor
-  speed left free; below ``put_down_height``, with the mark less than
+  ``turn_rate``, or at ``turn_back_rate`` off the stretching leg while the error exceeds
+  ``turn_back_error``) and the SAS tracks it with the turn's yaw and pitch rates. The
+  flare is an attitude flare with its own gains: the pitch reference rises at
+  ``flare_rate`` to ``flare_pitch`` (plus ``flare_sink_gain`` times the sink above a
+  constant time-to-touchdown profile), the collective by ``flare_collective`` over
+  ``flare_ramp`` s from ``cushion_height`` down, the speed, vertical speed, heading,
+  height and rotor speed left free; below ``put_down_height``, with the mark less than
   ``put_down_distance`` ahead and no tailwind (``put_down_tailwind``), the pitch
   reference is ``put_down_pitch`` lower, which ends a float in ground effect sooner. In
   the wind the filter estimates (``wind_plan``) the plan reads the glides' ratios over
