@@ -188,7 +188,7 @@ TUNED: dict[str, Any] = {
 # Landing and v0 of the others selected on 20 cases of the scored v0 set); v3: Stabilize
 # and Recovery with the tuned hyperparameters, Landing with the start curriculum and twice
 # the steps; v4: Recovery with the second study's hyperparameters and speed weight,
-# Landing with 30 M steps (shipped: three seeds from scratch, runs/v22)
+# Landing with 30 M steps (shipped: five seeds from scratch, runs/v22)
 CONFIGS: dict[str, PPOConfig] = {
     # v3: the tuned hyperparameters (TUNED)
     "Stabilize": PPOConfig(
@@ -213,7 +213,7 @@ CONFIGS: dict[str, PPOConfig] = {
     # first 3 M. The v3 seeds, still climbing at 12 M, were first continued from their
     # best models (0.56 / 0.23 mean validation success, light / moderate, but no command
     # retrains them); the shipped ones are three seeds from scratch by the recorded
-    # command (runs/v22: 0.35 / 0.10; results/ppo/landing/)
+    # command (runs/v22, five seeds: 0.53 / 0.20; results/ppo/landing/)
     "Landing": PPOConfig(
         "Landing", version="v4", total_timesteps=30_000_000, gamma=0.999, gae_lambda=0.98,
         n_steps=1024, batch_size=8192, eval_cases=50, start_curriculum=0.1,
