@@ -230,8 +230,8 @@ CONFIGS: dict[str, PPOConfig] = {
     # against a path to 100 m short of the mark (following the height alone, the agents
     # dived at it). The first seeds, trained 9.6 M steps on the first change (8abfcb8)
     # and then to 36 M on the second, landed one seed in three (0.12 validation success);
-    # the shipped ones, 36 M steps from scratch on the final reward (runs/v21), none
-    # (seed 1: 0.04 at best; results/ppo/forcedlanding/)
+    # the shipped ones, five seeds of 36 M steps from scratch on the final reward
+    # (runs/v21), none (seed 1: 0.04 at best; results/ppo/forcedlanding/)
     "ForcedLanding": PPOConfig(
         "ForcedLanding", version="v4", total_timesteps=36_000_000, gamma=0.999,
         gae_lambda=0.98, n_steps=1024, batch_size=8192, eval_cases=50,

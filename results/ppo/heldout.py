@@ -4,7 +4,7 @@
 
 ROOT holds ``ppo_<task>_s<seed>`` run or checkpoint folders (``checkpoints/v1``: WHICH
 ``model``); WHICH is ``best`` or ``model`` (``PPOPolicy.load``); SEEDS a string of digits
-(default: 01234 for Stabilize, 012 for ForcedLanding). The levels: Stabilize moderate and
+(default: 01234). The levels: Stabilize moderate and
 severe (its runs selected on moderate cases 0-49, ``results/ppo/stabilize/``),
 ForcedLanding light and moderate (its runs select on light cases 0-49,
 ``results/ppo/forcedlanding/``); cases 0-49 are left out at both levels.
@@ -18,7 +18,7 @@ from agents.ppo import PPOPolicy
 from alsr_gym.evaluation import evaluate_batch
 
 LEVELS = {"Stabilize": ("moderate", "severe"), "ForcedLanding": ("light", "moderate")}
-SEEDS = {"Stabilize": "01234", "ForcedLanding": "012"}
+SEEDS = {"Stabilize": "01234", "ForcedLanding": "01234"}
 CASES, HELD_OUT = 250, 50
 
 task, root, which = sys.argv[1], sys.argv[2], sys.argv[3]
