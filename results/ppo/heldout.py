@@ -18,7 +18,7 @@ from agents.ppo import PPOPolicy
 from alsr_gym.evaluation import evaluate_batch
 
 LEVELS = {"Stabilize": ("moderate", "severe"), "ForcedLanding": ("light", "moderate")}
-SEEDS = {"Stabilize": "01234", "ForcedLanding": "01234"}
+SEEDS = "01234"  # both tasks ship five seeds
 CASES, HELD_OUT = 250, 50
 
 task, root, which = sys.argv[1], sys.argv[2], sys.argv[3]
@@ -26,7 +26,7 @@ if task not in LEVELS:
     sys.exit(f"heldout.py: TASK must be one of {', '.join(LEVELS)}, got {task!r}")
 levels = LEVELS[task]
 out = []
-for s in [int(x) for x in (sys.argv[4] if len(sys.argv) > 4 else SEEDS[task])]:
+for s in [int(x) for x in (sys.argv[4] if len(sys.argv) > 4 else SEEDS)]:
     pol = PPOPolicy.load(f"{root}/ppo_{task.lower()}_s{s}", which=which)
     res = evaluate_batch(pol, task, list(levels), CASES, split="validation", set_version="v1")
     rates = [np.mean([r["success"] for r in res[k * CASES:(k + 1) * CASES][HELD_OUT:]])
