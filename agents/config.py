@@ -23,6 +23,9 @@ class PPOConfig:
     batch_size: int = 4096
     n_epochs: int = 10
     learning_rate: float = 3e-4
+    # "constant", or "linear": from learning_rate at step 0 to 0 at total_timesteps (the
+    # run's own step count, so a resumed leg continues the same line)
+    lr_schedule: str = "constant"
     gamma: float = 0.99
     gae_lambda: float = 0.95
     clip_range: float = 0.2
@@ -69,13 +72,17 @@ class PPOConfig:
             if not (math.isfinite(f) and (flo < f if lo_open else flo <= f) and f <= fhi):
                 bounds = f"{'(' if lo_open else '['}{flo}, {fhi}]"
                 raise ValueError(f"PPOConfig.{name} must be in {bounds}, got {f!r}")
-        for name in ("version", "eval_turbulence", "eval_set"):
+        for name in ("version", "eval_turbulence", "eval_set", "lr_schedule"):
             if not isinstance(getattr(self, name), str):
                 raise TypeError(f"PPOConfig.{name} must be a string, got {getattr(self, name)!r}")
         if self.eval_turbulence not in ("none", "light", "moderate", "severe"):
             raise ValueError(
                 "PPOConfig.eval_turbulence must be none, light, moderate or severe, "
                 f"got {self.eval_turbulence!r}"
+            )
+        if self.lr_schedule not in ("constant", "linear"):
+            raise ValueError(
+                f"PPOConfig.lr_schedule must be constant or linear, got {self.lr_schedule!r}"
             )
         if self.eval_set not in ("v0", "v1"):
             raise ValueError(f"PPOConfig.eval_set must be v0 or v1, got {self.eval_set!r}")

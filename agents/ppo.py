@@ -440,6 +440,16 @@ def _next_multiple(n: int, every: int) -> int:
     return (n // every + 1) * every
 
 
+def _linear_lr(model: Any, lr0: float, total: int) -> Any:
+    """The learning rate falling linearly from ``lr0`` at step 0 to 0 at ``total`` steps of
+    ``model`` (and 0 beyond)."""
+
+    def schedule(_progress_remaining: float) -> float:
+        return lr0 * max(0.0, 1.0 - model.num_timesteps / total)
+
+    return schedule
+
+
 def train(
     config: PPOConfig,
     seed: int,
@@ -508,6 +518,10 @@ def train(
         sb3_state.load_optimizer(model.policy.optimizer, ck)
         model.num_timesteps = ck.num_timesteps
         model._n_updates = int(ck.manifest.get("n_updates", 0))
+    if config.lr_schedule == "linear":
+        # on the run's step count, not SB3's progress through this learn() call, so that a
+        # resumed leg continues the same line
+        model.lr_schedule = _linear_lr(model, config.learning_rate, config.total_timesteps)
     import platform
 
     from alsr_gym import ENV_VERSION

@@ -43,7 +43,8 @@ def entry(cfg: PPOConfig) -> list[str]:
         f"  n_steps: {cfg.n_steps}",
         f"  batch_size: {cfg.batch_size}",
         f"  n_epochs: {cfg.n_epochs}",
-        f"  learning_rate: !!float {cfg.learning_rate!r}",
+        (f"  learning_rate: lin_{cfg.learning_rate!r}" if cfg.lr_schedule == "linear"
+         else f"  learning_rate: !!float {cfg.learning_rate!r}"),
         f"  gamma: {cfg.gamma!r}",
         f"  gae_lambda: {cfg.gae_lambda!r}",
         f"  clip_range: {cfg.clip_range!r}",

@@ -120,6 +120,34 @@ def test_fixed_seed_reproduces_the_run(tmp_path: Path) -> None:
 
 
 @pytest.mark.training
+def test_linear_learning_rate_falls_on_the_runs_own_step_count(tmp_path: Path) -> None:
+    """``lr_schedule`` linear: each update's rate is lr0 (1 - steps / total_timesteps), the
+    steps counted from the run's start, through a resumed leg too."""
+    from agents import checkpoint
+
+    lr0 = 1e-3
+    cfg = dataclasses.replace(CONFIGS["Recovery"], n_envs=8, n_steps=128, batch_size=512,
+                              n_epochs=1, eval_freq=10**9, eval_cases=1, learning_rate=lr0,
+                              total_timesteps=4096, lr_schedule="linear")
+
+    def last_lr(folder: Path) -> float:
+        return checkpoint.read(folder / "model").manifest["optimizer_param_groups"][0]["lr"]
+
+    # 1024 steps per rollout: the second update comes at 2048 steps, half way
+    train(cfg, seed=0, out=tmp_path / "a", timesteps=2048, progress_bar=False)
+    assert last_lr(tmp_path / "a") == pytest.approx(lr0 * 0.5, rel=1e-12)
+    # a resumed leg goes on down the same line (SB3's own progress would restart it)
+    train(cfg, seed=0, out=tmp_path / "b", resume=tmp_path / "a", timesteps=1024,
+          progress_bar=False)
+    assert last_lr(tmp_path / "b") == pytest.approx(lr0 * 0.25, rel=1e-12)
+    const = dataclasses.replace(cfg, lr_schedule="constant")
+    train(const, seed=0, out=tmp_path / "c", timesteps=2048, progress_bar=False)
+    assert last_lr(tmp_path / "c") == lr0
+    with pytest.raises(ValueError, match="lr_schedule must be constant or linear"):
+        dataclasses.replace(cfg, lr_schedule="cosine")
+
+
+@pytest.mark.training
 def test_obs_history_matches_the_training_stack(tmp_path: Path) -> None:
     """With ``obs_history`` = k the policy's history is SB3's VecFrameStack row for row
     through episode ends, a run saves and reloads with the stacked input, and the loaded
