@@ -9,6 +9,8 @@ figure edited by hand, fails here, naming the task.
 from __future__ import annotations
 
 import re
+
+import pytest
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -39,3 +41,22 @@ def test_readme_tables_are_the_shipped_comparison() -> None:
     took = re.search(r"in ([\d.]+) min on 2 CPUs \(commit (\w+)", shipped)
     assert took, "comparison.md does not say how long it took"
     assert f"{took.group(1)} min" in readme and took.group(2) in readme
+
+
+def test_readme_tables_copies_a_regenerated_table_and_nothing_else() -> None:
+    """``python -m agents.readme_tables`` replaces a README table that differs from the
+    comparison's, names it, and leaves the text around the tables alone."""
+    readme_tables = pytest.importorskip("agents.readme_tables")
+    readme = (ROOT / "README.md").read_text()
+    shipped = (ROOT / "results" / "comparison" / "comparison.md").read_text()
+    same, changed = readme_tables.sync(readme, shipped)
+    assert same == readme and changed == []
+    # a figure edited in Landing's head to head and a prose line outside any table
+    row = tables(readme, "####")["Landing"].splitlines()[2]
+    edited = readme.replace(row, row.replace("worse", "better", 1), 1) + "a closing line\n"
+    assert edited != readme + "a closing line\n"
+    restored, changed = readme_tables.sync(edited, shipped)
+    assert changed == ["Landing head-to-head table"]
+    assert restored == readme + "a closing line\n"
+    with pytest.raises(ValueError, match="no table for Recovery"):
+        readme_tables.sync(readme.replace("### Recovery\n", "### Recovery results\n"), shipped)
