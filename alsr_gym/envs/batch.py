@@ -66,9 +66,10 @@ class EnvOptions:
         First-order lag, rate and position limits on every control.
     sensor_noise : float
         Scale on the nominal sensor noise and biases (0: perfect sensors).
-    turbulence : str
-        ``none``, ``light``, ``moderate``, ``severe`` or ``random`` (one of the first three
-        per episode).
+    turbulence : str or tuple of str
+        ``none``, ``light``, ``moderate``, ``severe``, ``random`` (one of the first three
+        per episode), or several of the four levels, one drawn per episode (uniformly,
+        from the episode's generator).
     wind : tuple of 3 floats
         Steady wind, NED, m/s.
     gusts : bool
@@ -97,7 +98,7 @@ class EnvOptions:
     controls: tuple[str, ...] | None = None
     actuators: bool = True
     sensor_noise: float = 1.0
-    turbulence: str = "light"
+    turbulence: str | tuple[str, ...] = "light"
     wind: tuple[float, float, float] = (0.0, 0.0, 0.0)
     gusts: bool = True
     randomize: bool = False
@@ -141,13 +142,7 @@ class EnvOptions:
         _real("sensor_noise", self.sensor_noise)
         if not (math.isfinite(self.sensor_noise) and 0.0 <= self.sensor_noise <= 10.0):
             raise ValueError(f"sensor_noise must be in [0, 10], got {self.sensor_noise!r}")
-        if not isinstance(self.turbulence, str) or self.turbulence not in (
-            *TURBULENCE_LEVELS, "random"
-        ):
-            raise ValueError(
-                f"turbulence must be one of {(*TURBULENCE_LEVELS, 'random')}, "
-                f"got {self.turbulence!r}"
-            )
+        check_turbulence(self.turbulence, "turbulence")
         check_wind(self.wind, "wind")
         check_reward_weights(self.reward_weights, self.spec.term_names)
         if self.render_mode not in (None, "rgb_array", "human"):
@@ -178,6 +173,23 @@ class EnvOptions:
         return tuple(sorted(CONTROL_NAMES.index(c) for c in self.controls))
 
 
+def check_turbulence(value: Any, what: str) -> str | tuple[str, ...]:
+    """A turbulence option: a level, ``random``, or a list of distinct levels to draw
+    from (returned as a tuple)."""
+    if isinstance(value, str):
+        if value not in (*TURBULENCE_LEVELS, "random"):
+            raise ValueError(f"{what} must be one of {(*TURBULENCE_LEVELS, 'random')} or a "
+                             f"list of levels, got {value!r}")
+        return value
+    if isinstance(value, (list, tuple)):
+        bad = [v for v in value if not isinstance(v, str) or v not in TURBULENCE_LEVELS]
+        if not value or bad or len(set(value)) != len(value):
+            raise ValueError(f"{what}: a list of turbulence levels must name distinct levels "
+                             f"from {TURBULENCE_LEVELS}, at least one, got {list(value)!r}")
+        return tuple(value)
+    raise ValueError(f"{what} must be a level name or a list of them, got {value!r}")
+
+
 def make_options(task: str, kwargs: Mapping[str, Any]) -> EnvOptions:
     """Validated options from ``gym.make`` keywords; an unknown keyword is an error."""
     allowed = {f for f in EnvOptions.__dataclass_fields__ if f != "task"}
@@ -195,6 +207,8 @@ def make_options(task: str, kwargs: Mapping[str, Any]) -> EnvOptions:
         kw["controls"] = tuple(kw["controls"])
     if "wind" in kw:
         kw["wind"] = tuple(check_wind(kw["wind"], "wind"))
+    if isinstance(kw.get("turbulence"), list):
+        kw["turbulence"] = tuple(kw["turbulence"])
     if isinstance(kw.get("reward_weights"), Mapping):
         kw["reward_weights"] = tuple(kw["reward_weights"].items())
     return EnvOptions(task=task, **kw)
@@ -459,15 +473,12 @@ class AutogyroBatch:
             v = float(np.linalg.norm(x0[:3]))
             speed = v
             _, u_trim = spec.trim_point(self.params, float(np.clip(v, 34.0, 75.0)))
-        level = options.get("turbulence", self.opts.turbulence)
-        if not isinstance(level, str):
-            raise ValueError(f"options['turbulence'] must be a level name, got {level!r}")
+        level = check_turbulence(options.get("turbulence", self.opts.turbulence),
+                                 "options['turbulence']")
         if level == "random":
             level = str(rng.choice(["none", "light", "moderate"]))
-        if level not in TURBULENCE_LEVELS:
-            raise ValueError(
-                f"options['turbulence'] must be one of {TURBULENCE_LEVELS}, got {level!r}"
-            )
+        elif isinstance(level, tuple):
+            level = str(rng.choice(list(level)))
         self.levels[i] = level
         dseed = options.get("disturbance_seed")
         if dseed is not None:

@@ -69,6 +69,30 @@ def test_unknown_and_invalid_options_are_errors() -> None:
         env.reset(seed=0, options={"state": np.zeros(12)})
 
 
+def test_a_list_of_turbulence_levels_draws_one_of_them_per_episode() -> None:
+    """turbulence=[...]: each episode's level is one of the list's, drawn from the seeded
+    generator (so the seed repeats the draws), every listed level turning up; the same
+    levels through reset options and a JSON list as through gym.make."""
+    def draws(**kw: object) -> list[str]:
+        env = gym.make("ALSR/Stabilize-v1", **kw)
+        out = [env.reset(seed=0)[1]["turbulence"]]
+        out += [env.reset()[1]["turbulence"] for _ in range(59)]
+        env.close()
+        return out
+
+    a = draws(turbulence=["light", "severe"])
+    assert set(a) == {"light", "severe"} and 15 <= a.count("severe") <= 45  # binomial(60, 1/2)
+    assert draws(turbulence=("light", "severe")) == a
+    assert draws(turbulence=["moderate"]) == ["moderate"] * 60
+    env = gym.make("ALSR/Stabilize-v1")
+    got = {env.reset(seed=k, options={"turbulence": ["none", "severe"]})[1]["turbulence"]
+           for k in range(20)}
+    assert got == {"none", "severe"}
+    with pytest.raises(ValueError, match="a list of turbulence levels"):
+        env.reset(seed=0, options={"turbulence": ["light", "stormy"]})
+    env.close()
+
+
 @pytest.mark.parametrize("bad", [np.nan, np.inf])
 def test_non_finite_or_misshapen_actions_raise(bad: float) -> None:
     env = gym.make("ALSR/Recovery-v1")
