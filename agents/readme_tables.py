@@ -43,25 +43,31 @@ def sync(readme: str, comparison: str) -> tuple[str, list[str]]:
     lacks is an error: where it would go is the author's choice."""
     changed: list[str] = []
     for readme_level, shipped_level, what in LEVELS:
-        theirs = tables(comparison, shipped_level)
-        mine = tables(readme, readme_level)
-        missing = sorted(set(theirs) - set(mine))
-        if missing:
-            raise ValueError(f"the README has no {what} for {', '.join(missing)} (a "
-                             f"'{readme_level} Task' heading, a blank line, the table)")
-        seen: set[str] = set()
-
-        def swap(m: re.Match[str]) -> str:
-            task = m.group(1)
-            if task in seen or task not in theirs:  # only the first table under a title
-                return m.group(0)
-            seen.add(task)
-            if m.group(2) != theirs[task]:
-                changed.append(f"{task} {what}")
-            return f"{readme_level} {task}\n\n{theirs[task]}"
-
-        readme = _table_re(readme_level).sub(swap, readme)
+        readme = _replace(readme, readme_level, tables(comparison, shipped_level), what,
+                          changed)
     return readme, changed
+
+
+def _replace(readme: str, level: str, theirs: dict[str, str], what: str,
+             changed: list[str]) -> str:
+    """``readme`` with the first table under each ``level`` task title replaced by
+    ``theirs``' (appending what differed to ``changed``)."""
+    missing = sorted(set(theirs) - set(tables(readme, level)))
+    if missing:
+        raise ValueError(f"the README has no {what} for {', '.join(missing)} (a "
+                         f"'{level} Task' heading, a blank line, the table)")
+    seen: set[str] = set()
+
+    def swap(m: re.Match[str]) -> str:
+        task = m.group(1)
+        if task in seen or task not in theirs:  # only the first table under a title
+            return m.group(0)
+        seen.add(task)
+        if m.group(2) != theirs[task]:
+            changed.append(f"{task} {what}")
+        return f"{level} {task}\n\n{theirs[task]}"
+
+    return _table_re(level).sub(swap, readme)
 
 
 def time_line(comparison: str) -> str | None:

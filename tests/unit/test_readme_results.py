@@ -9,9 +9,9 @@ figure edited by hand, fails here, naming the task.
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import pytest
-from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 TASKS = ("Stabilize", "Recovery", "Landing", "ForcedLanding")
