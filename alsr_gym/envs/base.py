@@ -260,7 +260,8 @@ _COMMON_ARGS = (
     ``substeps`` (RK4 steps per control step, 1), ``action_mode`` ("delta" about trim or
     "absolute"), ``controls`` (subset of control names), ``actuators`` (True),
     ``sensor_noise`` (scale, 1.0), ``turbulence`` ("none", "light", "moderate", "severe",
-    "random" for one of the first three per episode, or a list of levels to draw from), ``wind`` (NED m/s), ``gusts`` (True), ``randomize`` (parameters per episode),
+    "random" for one of the first three per episode, or a list of levels to draw from),
+    ``wind`` (NED m/s), ``gusts`` (True), ``randomize`` (parameters per episode),
     ``ground_effect`` (True; rotor ground effect near the ground), ``radar_altimeter`` (True;
     the landing tasks' height feature from the radar altimeter), ``reward_weights`` (a dict
     of reward-term names to weights that replace the task's; only the reward changes),
