@@ -197,10 +197,13 @@ TUNED: dict[str, Any] = {
 # the steps; v4: Recovery with the second study's hyperparameters and speed weight,
 # Landing with 30 M steps (shipped: five seeds from scratch, runs/v22)
 CONFIGS: dict[str, PPOConfig] = {
-    # v3: the tuned hyperparameters (TUNED)
+    # v3: the tuned hyperparameters (TUNED); v4: the airspeed error weighing 0.6 in the
+    # reward (the task's 0.2): every moderate-turbulence miss of the v3 seeds 2 and 4 broke
+    # the airspeed bound, and with 0.6 the two held 0.990 and 0.995 of validation cases
+    # 50-249 against 0.950 and 0.950 (results/ppo/stabilize/)
     "Stabilize": PPOConfig(
-        "Stabilize", version="v3", total_timesteps=3_000_000, eval_cases=50,
-        env_kwargs={"turbulence": "random"}, **TUNED
+        "Stabilize", version="v4", total_timesteps=3_000_000, eval_cases=50,
+        env_kwargs={"turbulence": "random", "reward_weights": {"speed": 0.6}}, **TUNED
     ),
     # v4: the best of the second study, which tuned the reward's speed weight too
     # (results/tune/reward/recovery/: trial 12, 1.00 validation success at 2 M steps)

@@ -63,7 +63,7 @@ ALSR/Recovery-v1:
     turbulence: "random"
 
 ALSR/Stabilize-v1:
-  # PPOConfig Stabilize v3
+  # PPOConfig Stabilize v4
   policy: 'MlpPolicy'
   normalize: "{'norm_obs': True, 'norm_reward': True, 'clip_obs': 10.0, 'gamma': 0.995}"
   n_envs: 64
@@ -80,4 +80,5 @@ ALSR/Stabilize-v1:
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=[256, 256], log_std_init=-2.388936019995993)"
   env_kwargs:
+    reward_weights: {"speed": 0.6}
     turbulence: "random"
