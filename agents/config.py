@@ -195,7 +195,8 @@ TUNED: dict[str, Any] = {
 # Landing and v0 of the others selected on 20 cases of the scored v0 set); v3: Stabilize
 # and Recovery with the tuned hyperparameters, Landing with the start curriculum and twice
 # the steps; v4: Recovery with the second study's hyperparameters and speed weight,
-# Landing with 30 M steps (shipped: five seeds from scratch, runs/v22)
+# Landing with 30 M steps (shipped: five seeds from scratch, runs/v22), Stabilize with the
+# reward's airspeed weight at 0.6 (runs/v25)
 CONFIGS: dict[str, PPOConfig] = {
     # v3: the tuned hyperparameters (TUNED); v4: the airspeed error weighing 0.6 in the
     # reward (the task's 0.2): every moderate-turbulence miss of the v3 seeds 2 and 4 broke
