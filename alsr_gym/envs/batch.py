@@ -207,8 +207,8 @@ def make_options(task: str, kwargs: Mapping[str, Any]) -> EnvOptions:
         kw["controls"] = tuple(kw["controls"])
     if "wind" in kw:
         kw["wind"] = tuple(check_wind(kw["wind"], "wind"))
-    if isinstance(kw.get("turbulence"), list):
-        kw["turbulence"] = tuple(kw["turbulence"])
+    if "turbulence" in kw:
+        kw["turbulence"] = check_turbulence(kw["turbulence"], "turbulence")
     if isinstance(kw.get("reward_weights"), Mapping):
         kw["reward_weights"] = tuple(kw["reward_weights"].items())
     return EnvOptions(task=task, **kw)

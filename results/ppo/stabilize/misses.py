@@ -35,7 +35,7 @@ def main() -> None:
     pol = PPOPolicy.load(folder, which="model")
     env = gym.make("ALSR/Stabilize-v1", turbulence=level)
     batch = env.unwrapped.batch
-    speed, altitude = (batch._term_names.index(n) for n in ("speed", "altitude"))
+    speed, altitude = (batch.spec.term_names.index(n) for n in ("speed", "altitude"))
     broken = dict.fromkeys(NAMES, 0)
     misses = 0
     for k, (seed, opts) in enumerate(evaluation_set("Stabilize", level, hi, split="validation",
